@@ -1,0 +1,28 @@
+# Two commands that work on a fresh machine (Python 3.11+ on PATH):
+#   make demo   create .venv, install icesph, run the oscillating-plate case end to end with its plot
+#   make test   create .venv, install icesph with test extras, run the test suite
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+
+.PHONY: demo test bench env clean
+
+$(BIN)/icesph: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[test]'
+	touch $(BIN)/icesph
+
+env: $(BIN)/icesph
+
+demo: env
+	$(BIN)/icesph check oscillating-plate --out runs/oscillating-plate --overwrite
+
+test: env
+	$(BIN)/python -m pytest -q
+
+bench: env
+	$(BIN)/python benchmarks/bench.py --device cpu
+
+clean:
+	rm -rf $(VENV) runs

@@ -1,0 +1,57 @@
+r"""Dummy-particle stress by interpolation from the solid (paper Eq. 9).
+
+.. math::  \sigma_d = \frac{\sum_{j \in \text{solid}} \sigma_j W_{dj}}{\sum_{j \in \text{solid}} W_{dj}}
+
+Only solid neighbours (indices below ``solid_count``) contribute. A dummy particle with no solid neighbour keeps a zero stress. Its density is the reference density, its
+velocity its body's; its artificial stress is formed from the interpolated stress like a solid particle's.
+"""
+
+import functools
+
+import warp as wp
+
+from ..sph.artificial_stress import artificial_stress_func
+from ..sph.kernel_function import cubic_spline
+from ..sph.params import sph_params_type
+from ..types import mat_type, vec_type
+
+__all__ = ["dummy_stress_kernel"]
+
+
+@functools.cache
+def dummy_stress_kernel(dim: int, F):
+    V, M = vec_type(F), mat_type(F)
+    P = sph_params_type(F)
+    kern = cubic_spline(F)
+    art = artificial_stress_func(dim, F)
+
+    @wp.kernel(module="unique")
+    def dummy_stress(
+        x: wp.array(dtype=V),
+        rho: wp.array(dtype=F),
+        nbr_count: wp.array(dtype=wp.int32),
+        nbr_index: wp.array2d(dtype=wp.int32),
+        solid_count: int,
+        first_dummy: int,
+        p: P,
+        # outputs
+        sigma: wp.array(dtype=M),
+        art_stress: wp.array(dtype=M),
+    ):
+        i = wp.tid() + first_dummy
+        xi = x[i]
+        acc = M()
+        wsum = F(0.0)
+        for k in range(nbr_count[i]):
+            j = nbr_index[i, k]
+            if j < solid_count:
+                w = kern.w(wp.length(xi - x[j]), p.inv_h, p.kernel_norm)
+                acc += w * sigma[j]
+                wsum += w
+        s = M()
+        if wsum > F(0.0):
+            s = acc / wsum
+        sigma[i] = s
+        art_stress[i] = art(s, rho[i], p.stress_eps)
+
+    return dummy_stress

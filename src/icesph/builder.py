@@ -1,0 +1,133 @@
+"""ModelBuilder: lay out particles on a lattice, add bodies and loads, then finalise onto a device."""
+
+from __future__ import annotations
+
+import numpy as np
+import warp as wp
+
+from .state import Body, Model
+from .types import numpy_dtype, scalar_type, vec_type
+
+__all__ = ["ModelBuilder", "lattice_box"]
+
+
+def lattice_box(lo, hi, spacing: float, dim: int) -> np.ndarray:
+    """Cell-centred lattice points filling the box [lo, hi] (each particle owns a cube of side ``spacing``).
+
+    Returns positions (k, 3); in 2D, z = 0. The box extent is rounded to a whole number of cells.
+    """
+    lo = np.asarray(lo, dtype=float)
+    hi = np.asarray(hi, dtype=float)
+    axes = []
+    for d in range(dim):
+        count = max(1, int(round((hi[d] - lo[d]) / spacing)))
+        axes.append(lo[d] + (np.arange(count) + 0.5) * spacing)
+    if dim == 2:
+        axes.append(np.zeros(1))
+    grid = np.meshgrid(*axes, indexing="ij")
+    return np.stack([g.ravel() for g in grid], axis=1)
+
+
+class ModelBuilder:
+    """Collect solid particles, bodies of dummy particles and loads; :meth:`finalize` makes the Model.
+
+    dim: 2 or 3; spacing: particle spacing dx [m]; h_over_dx: smoothing length over spacing [-];
+    material: the solid's material (its ``density`` sets the mass of every particle).
+    """
+
+    def __init__(self, *, dim: int, spacing: float, h_over_dx: float, material):
+        if dim not in (2, 3):
+            raise ValueError(f"dimension must be 2 or 3, got {dim}")
+        self.dim = dim
+        self.spacing = spacing
+        self.smoothing_length = h_over_dx * spacing
+        self.material = material
+        self._solid: list[np.ndarray] = []
+        self._solid_v: list[np.ndarray] = []
+        self._dummy: list[np.ndarray] = []
+        self._dummy_body: list[np.ndarray] = []
+        self.bodies: list[Body] = []
+        self._loads: list[tuple[np.ndarray, np.ndarray]] = []
+        self.load_window = (0.0, 0.0)
+
+    @property
+    def particle_volume(self) -> float:
+        return self.spacing**self.dim
+
+    def add_solid(self, positions: np.ndarray, velocity: np.ndarray | None = None) -> slice:
+        """Add deformable-solid particles; returns their index range among the solid particles."""
+        start = sum(len(p) for p in self._solid)
+        positions = np.asarray(positions, dtype=float).reshape(-1, 3)
+        self._solid.append(positions)
+        v = np.zeros_like(positions) if velocity is None else np.broadcast_to(velocity, positions.shape)
+        self._solid_v.append(np.array(v, dtype=float))
+        return slice(start, start + len(positions))
+
+    def add_body(self, body: Body, positions: np.ndarray) -> int:
+        """Add a wall or rigid body made of the dummy particles at ``positions``; returns its index."""
+        index = len(self.bodies)
+        positions = np.asarray(positions, dtype=float).reshape(-1, 3)
+        if len(positions) == 0:
+            raise ValueError(f"body {body.name!r} has no particles")
+        self.bodies.append(body)
+        self._dummy.append(positions)
+        self._dummy_body.append(np.full(len(positions), index, dtype=np.int32))
+        return index
+
+    def add_load(self, selection: np.ndarray, force, window: tuple[float, float]) -> None:
+        """Spread the total ``force`` [N] (per metre in 2D) over the solid particles ``selection`` (a boolean
+        mask or index array over the solid), acting for ``window[0] <= t <= window[1]``."""
+        self._loads.append((np.asarray(selection), np.asarray(force, dtype=float)))
+        self.load_window = window
+
+    def solid_positions(self) -> np.ndarray:
+        return np.concatenate(self._solid) if self._solid else np.zeros((0, 3))
+
+    def finalize(self, *, device: str, precision: str = "float64") -> tuple[Model, np.ndarray]:
+        """Return the Model on ``device`` and the initial velocities (n, 3) of all particles."""
+        F = scalar_type(precision)
+        V = vec_type(F)
+        dt = numpy_dtype(F)
+        solid = self.solid_positions()
+        order = sorted(range(len(self.bodies)), key=lambda b: self.bodies[b].kind != "clamp")
+        dummy = np.concatenate([self._dummy[b] for b in order]) if order else np.zeros((0, 3))
+        dummy_body = [self._dummy_body[b] for b in order]
+        clamp_count = sum(len(self._dummy[b]) for b in order if self.bodies[b].kind == "clamp")
+        x0 = np.concatenate([solid, dummy])
+        ns, n = len(solid), len(x0)
+        if ns == 0:
+            raise ValueError("the case has no solid particles")
+        rho0 = self.material.density
+        mass = np.full(n, rho0 * self.particle_volume)
+        body = np.concatenate([np.full(ns, -1, dtype=np.int32)] + dummy_body).astype(np.int32)
+        load = np.zeros((n, 3))
+        for selection, force in self._loads:
+            idx = np.arange(ns)[selection]
+            if len(idx) == 0:
+                raise ValueError("a load selects no solid particles")
+            load[idx] += force / mass[idx].sum()
+        velocity = np.zeros((n, 3))
+        velocity[:ns] = np.concatenate(self._solid_v)
+        body_v = np.array([b.velocity for b in self.bodies] or [[0.0, 0.0, 0.0]], dtype=float)
+        velocity[ns:] = body_v[body[ns:]]
+        model = Model(
+            dim=self.dim,
+            precision=precision,
+            device=device,
+            spacing=self.spacing,
+            smoothing_length=self.smoothing_length,
+            material=self.material,
+            solid_count=ns,
+            strained_count=ns + clamp_count,
+            particle_count=n,
+            bodies=list(self.bodies),
+            particle_mass=wp.array(mass.astype(dt), dtype=F, device=device),
+            particle_x0=wp.array(x0.astype(dt), dtype=V, device=device),
+            particle_rho0=wp.array(np.full(n, rho0, dtype=dt), dtype=F, device=device),
+            particle_body=wp.array(body, dtype=wp.int32, device=device),
+            particle_load=wp.array(load.astype(dt), dtype=V, device=device),
+            body_velocity=wp.array(body_v.astype(dt), dtype=V, device=device),
+            load_window=self.load_window,
+            host={"x0": x0, "mass": mass, "body": body},
+        )
+        return model, velocity

@@ -1,0 +1,80 @@
+r"""Elastic cantilever under a transient tip load (paper Sec. 5.1).
+
+A beam of length L and thickness H, clamped at x = 0, carries a tip load P (per metre in 2D, downward)
+for :math:`t \le t_1` and none after. The reference is the modal superposition of the Euler-Bernoulli
+clamped-free modes with the plane-strain modulus :math:`E' = E/(1-\nu^2)` (see :mod:`.reference`).
+
+The paper gives E = 3.0e7 (the unit is garbled) and nu = 0.3 but no geometry; ours: L = 2 m, H = 0.2 m
+(L/H = 10, so shear adds under 1% to the static deflection), rho = 1000 kg/m^3, E = 1.0e8 Pa, nu = 0.3,
+P = 1000 N/m for 0.5 s. The first period is 0.374 s and the static tip deflection 0.036 m (1.8% of L: small
+enough for linear theory).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ...analysis import relative_l2
+from ...builder import lattice_box
+from ...config.base import Strict
+from ...state import Body
+from ..common import CaseBuild, CheckResult, Probe
+from .reference import first_period, tip_deflection
+
+__all__ = ["Setup", "build", "check", "QUICK"]
+
+
+class Setup(Strict):
+    kind: Literal["cantilever"]
+    length: float = Field(gt=0, description="free length L [m]")
+    thickness: float = Field(gt=0, description="thickness H [m]")
+    clamp_layers: int = Field(4, ge=3, le=16, description="particle layers of the clamped root [-]")
+    tip_load: float = Field(description="tip load P, positive upward [N] (per metre in 2D)")
+    load_duration: float = Field(ge=0, description="the load acts for 0 <= t <= load_duration [s]")
+
+
+QUICK = ["numerics.spacing=0.04", "time.end_time=0.75", "time.snapshot_interval=0.25"]
+
+
+def _beam(cfg):
+    s, m = cfg.setup, cfg.material
+    return dict(
+        length=s.length, thickness=s.thickness, density=m.density, youngs_modulus=m.youngs_modulus,
+        poisson_ratio=m.poisson_ratio, load=s.tip_load, duration=s.load_duration,
+    )
+
+
+def build(cfg, builder) -> CaseBuild:
+    s, dx = cfg.setup, cfg.numerics.spacing
+    beam = lattice_box([0.0, -0.5 * s.thickness, 0.0], [s.length, 0.5 * s.thickness, 0.0], dx, 2)
+    builder.add_solid(beam)
+    root = lattice_box([-s.clamp_layers * dx, -0.5 * s.thickness, 0.0], [0.0, 0.5 * s.thickness, 0.0], dx, 2)
+    builder.add_body(Body(name="clamp", kind="clamp"), root)
+    tip_column = beam[:, 0] > s.length - dx
+    builder.add_load(tip_column, (0.0, s.tip_load, 0.0), (0.0, s.load_duration))
+    params = _beam(cfg)
+
+    def reference(t):
+        return {"tip_y": tip_deflection(np.asarray(t), **params)}
+
+    return CaseBuild(
+        probes=[Probe("tip_y", (s.length, 0.0, 0.0), 1)], reference=reference,
+        reference_label="Euler-Bernoulli modal superposition",
+    )
+
+
+def check(run_dir, series, cfg) -> list[CheckResult]:
+    """L2 error of ``tip_y`` over the first two periods against the modal solution, within 3%."""
+    params = _beam(cfg)
+    t_end = 2.0 * first_period(**{k: params[k] for k in ("length", "thickness", "density", "youngs_modulus", "poisson_ratio")})
+    t, y = series["time"], series["tip_y"]
+    window = t <= t_end + 1e-12
+    if t[-1] < t_end * 0.999:
+        return [CheckResult("L2 error of tip_y, 2 periods [-]", float("nan"), 0.0,
+                            f"run shorter than {t_end:.3g} s", False)]
+    err = relative_l2(y[window], tip_deflection(t[window], **params))
+    return [CheckResult("L2 error of tip_y, 2 periods [-]", err, 0.0, "<= 0.03 (modal solution)", err <= 0.03)]

@@ -1,0 +1,114 @@
+"""The ``icesph`` command line: ``run``, ``cases``, ``check``.
+
+User errors (bad case files, bad overrides, unusable output folders, unstable runs) print one clear
+message and exit with status 2 (1 for an unstable run), never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+from . import __version__
+from .errors import CaseError, InstabilityError, OutputError
+
+__all__ = ["main"]
+
+
+def _load(args):
+    from .config import load_case
+
+    overrides = list(args.set or [])
+    if getattr(args, "end_time", None) is not None:
+        overrides.append(f"time.end_time={args.end_time!r}")
+    if getattr(args, "quick", False):
+        from .cases.registry import CASES, case_module
+
+        if args.case not in CASES:
+            raise CaseError(f"--quick needs a shipped case name, got {args.case!r}")
+        overrides = list(case_module(args.case).QUICK) + overrides
+    return load_case(args.case, overrides)
+
+
+def _cmd_run(args) -> int:
+    from .run import run_case
+
+    cfg = _load(args)
+    out = Path(args.out) if args.out else Path("runs") / cfg.case.name
+    run_case(cfg, out, device=args.device, overwrite=args.overwrite)
+    return 0
+
+
+def _cmd_cases(args) -> int:
+    from .cases.registry import CASES, case_path
+    from .config import load_case
+
+    for name in CASES:
+        cfg = load_case(name)
+        print(f"{name:<20} {cfg.case.description}")
+        if args.verbose:
+            print(f"{'':<20} {case_path(name)}")
+    return 0
+
+
+def _cmd_check(args) -> int:
+    from .cases.common import format_checks
+    from .run import run_case
+
+    cfg = _load(args)
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix=f"icesph-check-{cfg.case.name}-"))
+    result = run_case(cfg, out, device=args.device, overwrite=args.overwrite)
+    from .cases.registry import case_module
+
+    checks = case_module(cfg.setup.kind).check(out, result.series, cfg)
+    print(format_checks(checks))
+    ok = all(c.passed for c in checks)
+    print("PASS" if ok else "FAIL")
+    return 0 if ok else 1
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="icesph", description="SPH for sea ice failure and ice loads.")
+    p.add_argument("--version", action="version", version=f"icesph {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    def common(sp):
+        sp.add_argument("case", help="a shipped case name (see `icesph cases`) or a path to a TOML case file")
+        sp.add_argument("--out", help="output folder (default: runs/<case name>)")
+        sp.add_argument("--device", default="cpu", help="cpu, cuda or cuda:N (default: cpu)")
+        sp.add_argument("--end-time", type=float, help="override time.end_time [s]")
+        sp.add_argument("--set", action="append", metavar="KEY=VALUE",
+                        help="override any case key, e.g. --set numerics.spacing=0.004 (repeatable)")
+        sp.add_argument("--overwrite", action="store_true", help="replace a run already in the output folder")
+        sp.add_argument("--quick", action="store_true", help="the case's quick variant (as in the test suite)")
+
+    common(sub.add_parser("run", help="run a case"))
+    c = sub.add_parser("cases", help="list the shipped cases")
+    c.add_argument("-v", "--verbose", action="store_true")
+    common(sub.add_parser("check", help="run a case and print its validation metrics with pass/fail"))
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    handler = {"run": _cmd_run, "cases": _cmd_cases, "check": _cmd_check}[args.command]
+    try:
+        return handler(args)
+    except (CaseError, OutputError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except ValueError as e:  # e.g. an unavailable device
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except InstabilityError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("interrupted; the output written so far is kept", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

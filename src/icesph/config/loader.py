@@ -1,0 +1,113 @@
+"""Read a case (a shipped name or a TOML path), apply ``--set key.path=value`` overrides, validate.
+
+Every user error becomes a :class:`~icesph.errors.CaseError` whose message names the key, the value and
+what was expected, one line per problem, before any work starts.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+from pydantic import ValidationError
+
+from ..errors import CaseError
+
+__all__ = ["load_case", "parse_case", "apply_overrides", "resolved_toml", "read_case_table"]
+
+
+def read_case_table(case: str | Path) -> tuple[dict, str]:
+    """The raw TOML table of a shipped case name or a file path, and a label for messages."""
+    from ..cases.registry import CASES, case_path
+
+    if isinstance(case, str) and case in CASES:
+        path = case_path(case)
+    else:
+        path = Path(case)
+        if not path.is_file():
+            raise CaseError(
+                f"case {str(case)!r}: no such file, and not a shipped case (shipped: {', '.join(CASES)})"
+            )
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f), str(path)
+    except tomllib.TOMLDecodeError as e:
+        raise CaseError(f"case file {path}: not valid TOML: {e}") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise CaseError(f"case file {path}: cannot be read: {e}") from None
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text  # a bare word: let validation say what type was expected
+
+
+def apply_overrides(table: dict, overrides: list[str]) -> dict:
+    """Return a copy of ``table`` with each ``a.b.c=value`` (value in TOML syntax) set."""
+    out = copy.deepcopy(table)
+    for item in overrides:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise CaseError(f"--set {item!r}: expected key.path=value, e.g. --set time.end_time=0.5")
+        parts = key.split(".")
+        node = out
+        for depth, part in enumerate(parts[:-1]):
+            nxt = node.setdefault(part, {})
+            if not isinstance(nxt, dict):
+                raise CaseError(f"--set {item!r}: {'.'.join(parts[:depth + 1])} is a value, not a table")
+            node = nxt
+        node[parts[-1]] = _parse_value(value.strip())
+    return out
+
+
+def _format_error(err: dict, setup_kind: str | None) -> str:
+    loc = [str(p) for p in err["loc"] if not (setup_kind and p == setup_kind and err["loc"][0] == "setup")]
+    key = ".".join(loc) or "(case)"
+    kind, msg, value = err["type"], err["msg"], err.get("input")
+    if kind == "missing":
+        return f"{key}: required key is missing"
+    if kind == "extra_forbidden":
+        return f"{key} = {value!r}: unknown key"
+    if kind == "union_tag_invalid" or kind == "union_tag_not_found":
+        from ..cases.registry import CASES
+
+        got = value.get("kind") if isinstance(value, dict) else value
+        return f"{key}.kind = {got!r}: expected one of {', '.join(repr(c) for c in CASES)}"
+    if kind == "value_error":
+        msg = msg.removeprefix("Value error, ")
+        return msg if "=" in msg else f"{key}: {msg}"
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"{key} = {value!r}: expected a finite number"
+    return f"{key} = {value!r}: {msg[0].lower() + msg[1:]}"
+
+
+def parse_case(table: dict, label: str = "case"):
+    """Validate a raw table into a case config (:func:`~icesph.config.schema.case_config_model`)."""
+    from .schema import case_config_model
+
+    try:
+        return case_config_model().model_validate(table)
+    except ValidationError as e:
+        setup = table.get("setup")
+        kind = setup.get("kind") if isinstance(setup, dict) else None
+        lines = [_format_error(err, kind if isinstance(kind, str) else None) for err in e.errors()]
+        raise CaseError(f"{label}: " + ("\n  ".join([""] + lines) if len(lines) > 1 else lines[0])) from None
+
+
+def load_case(case: str | Path, overrides: list[str] | None = None):
+    """Read, override and validate a case; returns the config."""
+    table, label = read_case_table(case)
+    table = apply_overrides(table, overrides or [])
+    return parse_case(table, label)
+
+
+def resolved_toml(config) -> str:
+    """The case as run, every default filled in, as TOML text."""
+    return tomli_w.dumps(config.model_dump(mode="json"))

@@ -1,0 +1,117 @@
+r"""Quantities recorded at output steps (never inside the step): energies and material-point probes.
+
+Kinetic energy :math:`\sum_i \tfrac12 m_i |v_i|^2` and strain energy :math:`\sum_i V_i w(\sigma_i)` over the
+solid, with :math:`V_i = m_i/\rho_i` and the material's strain energy density :math:`w` [J] (per metre in
+2D). A probe follows the material point that starts at its point: the displacement of the solid particles
+within the kernel support of that point, weighted by :math:`W(|X_j - X_p|)` in the reference configuration.
+"""
+
+
+import functools
+
+import numpy as np
+import warp as wp
+
+from .cases.common import Probe
+from .materials.elastic import elastic_device
+from .sph.kernel_function import kernel_value
+from .state import Model, State
+from .types import mat_type, numpy_dtype, vec_type
+
+__all__ = ["Diagnostics"]
+
+
+@functools.cache
+def _kernels(F):
+    V, M = vec_type(F), mat_type(F)
+    mat = elastic_device(F)
+
+    @wp.kernel(module="unique")
+    def energies(
+        v: wp.array(dtype=V),
+        rho: wp.array(dtype=F),
+        sigma: wp.array(dtype=M),
+        mass: wp.array(dtype=F),
+        mp: mat.Params,
+        # outputs
+        out: wp.array(dtype=wp.float64),
+    ):
+        i = wp.tid()
+        vi = v[i]
+        kinetic = F(0.5) * mass[i] * wp.dot(vi, vi)
+        strain = mass[i] / rho[i] * mat.energy_density(sigma[i], mp)
+        wp.atomic_add(out, 0, wp.float64(kinetic))
+        wp.atomic_add(out, 1, wp.float64(strain))
+
+    @wp.kernel(module="unique")
+    def probes(
+        x: wp.array(dtype=V),
+        x0: wp.array(dtype=V),
+        start: wp.array(dtype=wp.int32),
+        index: wp.array(dtype=wp.int32),
+        weight: wp.array(dtype=F),
+        component: wp.array(dtype=wp.int32),
+        # outputs
+        out: wp.array(dtype=wp.float64),
+    ):
+        p = wp.tid()
+        acc = F(0.0)
+        c = component[p]
+        for k in range(start[p], start[p + 1]):
+            j = index[k]
+            acc += weight[k] * (x[j][c] - x0[j][c])
+        out[p] = wp.float64(acc)
+
+    return energies, probes
+
+
+class Diagnostics:
+    """Energies and probes of ``model``; :meth:`sample` returns them as a dict of floats."""
+
+    def __init__(self, model: Model, probes: list[Probe]):
+        self.model = model
+        self.probes = probes
+        F, dev = model.scalar, model.device
+        self._energies, self._probe_kernel = _kernels(F)
+        self._mat_params = model.material.device_params(F)
+        self._energy_out = wp.zeros(2, dtype=wp.float64, device=dev)
+        x0 = model.host["x0"][: model.solid_count]
+        h = model.smoothing_length
+        starts, idx, wts = [0], [], []
+        for probe in probes:
+            d = np.linalg.norm(x0 - np.asarray(probe.point, dtype=float), axis=1)
+            near = np.nonzero(d < 2.0 * h)[0]
+            if len(near) == 0:
+                raise ValueError(f"probe {probe.name!r} at {probe.point} has no solid particle within 2h")
+            w = np.array([kernel_value(model.dim, r, h) for r in d[near]])
+            idx.extend(near.tolist())
+            wts.extend((w / w.sum()).tolist())
+            starts.append(len(idx))
+        self._start = wp.array(np.array(starts, dtype=np.int32), dtype=wp.int32, device=dev)
+        self._index = wp.array(np.array(idx, dtype=np.int32), dtype=wp.int32, device=dev)
+        self._weight = wp.array(np.array(wts, dtype=numpy_dtype(F)), dtype=F, device=dev)
+        self._component = wp.array(np.array([p.component for p in probes], dtype=np.int32), dtype=wp.int32, device=dev)
+        self._probe_out = wp.zeros(max(1, len(probes)), dtype=wp.float64, device=dev)
+
+    def sample(self, state: State) -> dict[str, float]:
+        m = self.model
+        self._energy_out.zero_()
+        wp.launch(
+            self._energies, m.solid_count,
+            inputs=[state.particle_v, state.particle_rho, state.particle_stress, m.particle_mass, self._mat_params],
+            outputs=[self._energy_out], device=m.device,
+        )
+        out = {}
+        e = self._energy_out.numpy()
+        out["kinetic_energy"] = float(e[0])
+        out["strain_energy"] = float(e[1])
+        if self.probes:
+            wp.launch(
+                self._probe_kernel, len(self.probes),
+                inputs=[state.particle_x, m.particle_x0, self._start, self._index, self._weight, self._component],
+                outputs=[self._probe_out], device=m.device,
+            )
+            values = self._probe_out.numpy()
+            for k, probe in enumerate(self.probes):
+                out[probe.name] = float(values[k])
+        return out

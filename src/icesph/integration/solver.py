@@ -1,0 +1,220 @@
+r"""The solver: one explicit, second-order (velocity-Verlet, kick-drift-kick) step.
+
+Given :math:`x^n, v^n, a^n, \rho^n, \sigma^n` (``state_in``), one step computes
+
+1. :math:`v^{n+1/2} = v^n + \tfrac{\Delta t}{2} a^n` (formed on the fly where it is needed);
+2. at :math:`x^n`, with the neighbour list built at the end of the previous step: the velocity gradient
+   :math:`L^{n+1/2}`, :math:`\rho^{n+1} = \rho^n + \Delta t\,\dot\rho`, and
+   :math:`x^{n+1} = x^n + \Delta t\,(v^{n+1/2} + \text{XSPH})` (:mod:`icesph.sph.rates`);
+3. the constitutive update :math:`\sigma^{n+1} = \sigma^n + \Delta t\,\dot\sigma(\sigma^n, L^{n+1/2})`
+   (:mod:`icesph.materials.kernels`);
+4. the neighbour list at :math:`x^{n+1}` (:mod:`icesph.neighbors`), shared by step 5 and by step 2 of the
+   next step: one neighbour structure per step;
+5. the dummy-particle stresses by Eq. 9 (:mod:`icesph.boundaries.dummy`);
+6. :math:`a^{n+1}` from the momentum equation and :math:`v^{n+1} = v^{n+1/2} + \tfrac{\Delta t}{2}a^{n+1}`
+   (:mod:`icesph.sph.momentum`).
+
+For a linear elastic solid this is the Störmer-Verlet scheme: second order and symplectic (the energy test
+checks that). :meth:`Solver.step` launches kernels only: no allocation, no host copy, no branch on device
+data, so it can be captured into a CUDA graph (:meth:`Solver.capture`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import warp as wp
+
+from ..boundaries.dummy import dummy_stress_kernel
+from ..materials.elastic import elastic_device
+from ..materials.kernels import constitutive_kernel
+from ..neighbors import NeighborList
+from ..sph.kernel_function import kernel_normalisation, kernel_value
+from ..sph.momentum import momentum_kernel
+from ..sph.params import sph_params_type
+from ..sph.rates import rates_kernel
+from ..state import Model, State
+from ..types import mat_type, vec_type
+
+__all__ = ["Solver", "SolverOptions", "stable_time_step"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SolverOptions:
+    """Numerical options of the SPH solid solver (defaults: the reference paper's values).
+
+    cfl: Courant number on the P-wave speed [-]; visc_alpha, visc_beta: Monaghan artificial viscosity [-];
+    stress_eps, stress_n: artificial stress epsilon and exponent n (paper: 0.3, 4); xsph_eps: XSPH
+    epsilon-bar (paper: 0.1); velocity_gradient: "sfdi" (paper Eq. 8) or "sph"; gravity [m/s^2];
+    max_neighbors: capacity of each particle's neighbour list (None: from h/dx and the dimension);
+    kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix.
+    """
+
+    cfl: float = 0.3
+    visc_alpha: float = 1.0
+    visc_beta: float = 1.0
+    stress_eps: float = 0.3
+    stress_n: int = 4
+    xsph_eps: float = 0.1
+    velocity_gradient: str = "sfdi"
+    gravity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    max_neighbors: int | None = None
+    kernel_correction: bool = False
+
+
+def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0) -> float:
+    """dt = cfl * h / (c_p + |v|_max), with c_p the P-wave speed of the material [s]."""
+    return cfl * model.smoothing_length / (model.material.p_wave_speed + max_speed)
+
+
+def _default_max_neighbors(dim: int, h_over_dx: float) -> int:
+    # lattice count inside the support 2h, times a margin for compression and clumping
+    r = 2.0 * h_over_dx
+    ideal = math.pi * r * r if dim == 2 else 4.0 / 3.0 * math.pi * r**3
+    return int(math.ceil(1.6 * ideal / 8.0) * 8)
+
+
+class Solver:
+    """Advance a :class:`~icesph.state.State` of ``model`` by fixed steps of ``dt``."""
+
+    def __init__(self, model: Model, options: SolverOptions, dt: float):
+        self.model = model
+        self.options = options
+        self.dt = dt
+        F = model.scalar
+        self.F = F
+        dev = model.device
+        n = model.particle_count
+        h = model.smoothing_length
+        mat = model.material
+        self._material_device = elastic_device(F)
+        self._material_params = mat.device_params(F)
+
+        self.params = self._build_params(dt)
+        self.speed_limit = F(mat.p_wave_speed)
+
+        max_nbr = options.max_neighbors or _default_max_neighbors(model.dim, h / model.spacing)
+        self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev)
+        self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
+        self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
+        self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
+        self.unstable = wp.zeros(1, dtype=wp.int32, device=dev)
+        self._scratch_step = wp.zeros(1, dtype=wp.int32, device=dev)
+
+        self._rates = rates_kernel(model.dim, F, options.velocity_gradient, options.kernel_correction)
+        self._constitutive = constitutive_kernel(model.dim, F, self._material_device)
+        self._dummy = dummy_stress_kernel(model.dim, F)
+        self._momentum = momentum_kernel(F, options.kernel_correction)
+        self._graphs: dict = {}
+
+    def _build_params(self, dt: float):
+        F, model, options, mat = self.F, self.model, self.options, self.model.material
+        h = model.smoothing_length
+        p = sph_params_type(F)()
+        p.h = F(h)
+        p.inv_h = F(1.0 / h)
+        p.kernel_norm = F(kernel_normalisation(model.dim, h))
+        p.support_sq = F(4.0 * h * h)
+        p.inv_w_dx = F(1.0 / kernel_value(model.dim, model.spacing, h))
+        p.visc_alpha = F(options.visc_alpha)
+        p.visc_beta = F(options.visc_beta)
+        p.sound_speed = F(mat.bulk_sound_speed)
+        p.stress_eps = F(options.stress_eps)
+        p.stress_n = options.stress_n
+        p.xsph_eps = F(options.xsph_eps)
+        p.dt = F(dt)
+        p.gravity = vec_type(F)(*[F(g) for g in options.gravity])
+        p.load_t_start = F(model.load_window[0])
+        p.load_t_end = F(model.load_window[1])
+        return p
+
+    # -- the pieces of a step -------------------------------------------------------------------------
+    def _forces(self, s_in: State, s_out: State, kick: float, step_out: wp.array) -> None:
+        """Neighbours, dummy stresses and accelerations at ``s_out``'s positions and stresses."""
+        m, nb, dev = self.model, self.neighbors, self.model.device
+        nb.build(s_out.particle_x)
+        if m.dummy_count:
+            wp.launch(
+                self._dummy,
+                m.dummy_count,
+                inputs=[s_out.particle_x, s_out.particle_rho, nb.count, nb.index, m.solid_count,
+                        m.strained_count, self.params],
+                outputs=[s_out.particle_stress, self.art_stress],
+                device=dev,
+            )
+        wp.launch(
+            self._momentum,
+            m.solid_count,
+            inputs=[
+                s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
+                self.art_stress, self.correction, m.particle_mass, m.particle_load, nb.count, nb.index, s_in.step,
+                m.solid_count, self.F(kick), self.speed_limit, self.params,
+            ],
+            outputs=[s_out.particle_v, s_out.particle_a, step_out, self.unstable],
+            device=dev,
+        )
+
+    def prime(self, state: State, scratch: State) -> State:
+        """Prepare a fresh state for stepping: neighbour list, dummy stresses, artificial stress, a^0.
+
+        Returns the primed state (``scratch``, holding a copy of ``state`` plus these).
+        """
+        scratch.copy_from(state)
+        self.neighbors.build(state.particle_x)
+        self._kinematics(state, scratch, self._build_params(0.0))
+        self._forces(state, scratch, 0.0, self._scratch_step)
+        return scratch
+
+    def step(self, s_in: State, s_out: State) -> None:
+        """Advance ``s_in`` by one step into ``s_out`` (the caller swaps them)."""
+        graph = self._graphs.get((id(s_in), id(s_out)))
+        if graph is not None:
+            wp.capture_launch(graph)
+            return
+        self._step_launches(s_in, s_out)
+
+    def _step_launches(self, s_in: State, s_out: State) -> None:
+        self._kinematics(s_in, s_out, self.params)
+        self._forces(s_in, s_out, 0.5 * self.dt, s_out.step)
+
+    def _kinematics(self, s_in: State, s_out: State, params) -> None:
+        """Velocity gradient, density and positions at the new step, then the constitutive update."""
+        m, nb, dev = self.model, self.neighbors, self.model.device
+        wp.launch(
+            self._rates,
+            m.particle_count,
+            inputs=[
+                s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
+                m.particle_body, m.body_velocity, nb.count, nb.index, m.solid_count, m.strained_count,
+                params,
+            ],
+            outputs=[s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction],
+            device=dev,
+        )
+        wp.launch(
+            self._constitutive,
+            m.strained_count,
+            inputs=[s_in.particle_stress, self.grad_v, s_out.particle_rho, params, self._material_params],
+            outputs=[s_out.particle_stress, self.art_stress],
+            device=dev,
+        )
+
+    def capture(self, s_a: State, s_b: State) -> bool:
+        """On a CUDA device, record the steps a->b and b->a as CUDA graphs; returns whether it did."""
+        if not wp.get_device(self.model.device).is_cuda:
+            return False
+        for s_in, s_out in ((s_a, s_b), (s_b, s_a)):
+            with wp.ScopedCapture(device=self.model.device) as cap:
+                self._step_launches(s_in, s_out)
+            self._graphs[(id(s_in), id(s_out))] = cap.graph
+        return True
+
+    def check(self) -> int:
+        """Host sync: 0 if all is well, else 1 + index of a particle whose velocity blew up (or -1 - index
+        of one whose neighbour list overflowed)."""
+        bad = int(self.unstable.numpy()[0])
+        if bad:
+            return bad
+        over = int(self.neighbors.overflow.numpy()[0])
+        return -over if over else 0

@@ -1,0 +1,105 @@
+"""Particle snapshots: one HDF5 file per snapshot, and ``particles.xdmf`` beside them so ParaView opens the
+whole series (File > Open > particles.xdmf, "Xdmf3 Reader"). Each snapshot file is written to a temporary
+name and renamed; the XDMF index is rewritten atomically after each snapshot, so it only ever lists
+complete files.
+
+Datasets (n particles): ``position`` (n, 3) [m], ``velocity`` (n, 3) [m/s], ``displacement`` (n, 3) [m],
+``density`` (n,) [kg/m^3], ``stress`` (n, 9) Cauchy stress, tension positive, row-major [Pa],
+``von_mises`` (n,) [Pa], ``pressure`` (n,) = -tr(sigma)/3 [Pa], ``body`` (n,) -1 for the solid else the
+body index; plus any material state arrays.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .atomic import atomic_write_text, temporary_path
+
+__all__ = ["SnapshotWriter"]
+
+
+def _von_mises(stress: np.ndarray) -> np.ndarray:
+    tr = np.trace(stress, axis1=1, axis2=2)
+    s = stress - tr[:, None, None] / 3.0 * np.eye(3)
+    return np.sqrt(1.5 * np.einsum("nij,nij->n", s, s))
+
+
+class SnapshotWriter:
+    def __init__(self, out_dir: str | Path, x0: np.ndarray, body: np.ndarray):
+        self.out_dir = Path(out_dir)
+        self.folder = self.out_dir / "snapshots"
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.x0 = x0
+        self.body = body
+        self.entries: list[tuple[float, str, list[tuple[str, str, int]]]] = []
+
+    def write(self, step: int, time: float, state: dict[str, np.ndarray], extra: dict[str, np.ndarray] | None = None):
+        name = f"snap_{step:09d}.h5"
+        path = self.folder / name
+        stress = state["particle_stress"].reshape(-1, 3, 3).astype(np.float64)
+        fields = {
+            "position": state["particle_x"].astype(np.float64),
+            "velocity": state["particle_v"].astype(np.float64),
+            "displacement": (state["particle_x"] - self.x0).astype(np.float64),
+            "density": state["particle_rho"].astype(np.float64),
+            "stress": stress.reshape(-1, 9),
+            "von_mises": _von_mises(stress),
+            "pressure": -np.trace(stress, axis1=1, axis2=2) / 3.0,
+            "body": self.body.astype(np.int32),
+        }
+        fields.update(extra or {})
+        tmp = temporary_path(path)
+        try:
+            with h5py.File(tmp, "w") as f:
+                f.attrs["time"] = time
+                f.attrs["step"] = step
+                for key, value in fields.items():
+                    f.create_dataset(key, data=value)
+                f.create_dataset("connectivity", data=np.arange(len(self.body), dtype=np.int32))
+            with open(tmp, "rb+") as f:
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
+        layout = [(k, v.dtype.kind, 1 if v.ndim == 1 else v.shape[1]) for k, v in fields.items() if k != "position"]
+        self.entries.append((time, name, layout))
+        self._write_xdmf(len(self.body))
+        return path
+
+    def _write_xdmf(self, n: int) -> None:
+        grids = []
+        for time, name, layout in self.entries:
+            ref = f"snapshots/{name}"
+            attrs = []
+            for key, kind, width in layout:
+                number = "Int" if kind in "iu" else "Float"
+                prec = 4 if kind in "iu" else 8
+                atype = {1: "Scalar", 3: "Vector", 9: "Tensor"}.get(width, "Matrix")
+                dims = f"{n}" if width == 1 else f"{n} {width}"
+                attrs.append(
+                    f'      <Attribute Name="{key}" AttributeType="{atype}" Center="Node">\n'
+                    f'        <DataItem Dimensions="{dims}" NumberType="{number}" Precision="{prec}" '
+                    f'Format="HDF">{ref}:/{key}</DataItem>\n      </Attribute>'
+                )
+            grids.append(
+                f'    <Grid Name="particles" GridType="Uniform">\n'
+                f'      <Time Value="{time!r}"/>\n'
+                f'      <Topology TopologyType="Polyvertex" NumberOfElements="{n}" NodesPerElement="1">\n'
+                f'        <DataItem Dimensions="{n}" NumberType="Int" Precision="4" Format="HDF">{ref}:/connectivity</DataItem>\n'
+                f"      </Topology>\n"
+                f'      <Geometry GeometryType="XYZ">\n'
+                f'        <DataItem Dimensions="{n} 3" NumberType="Float" Precision="8" Format="HDF">{ref}:/position</DataItem>\n'
+                f"      </Geometry>\n" + "\n".join(attrs) + "\n    </Grid>"
+            )
+        text = (
+            '<?xml version="1.0" ?>\n<Xdmf Version="3.0">\n  <Domain>\n'
+            '  <Grid Name="series" GridType="Collection" CollectionType="Temporal">\n'
+            + "\n".join(grids)
+            + "\n  </Grid>\n  </Domain>\n</Xdmf>\n"
+        )
+        atomic_write_text(self.out_dir / "particles.xdmf", text)

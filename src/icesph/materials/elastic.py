@@ -1,0 +1,106 @@
+r"""Hypoelastic isotropic Hooke's law with the Jaumann rate.
+
+.. math::
+
+    \dot\sigma = 2G\left(D - \tfrac13 \operatorname{tr}(D) I\right) + K \operatorname{tr}(D) I
+                 + \Omega\sigma - \sigma\Omega,
+
+integrated over one step as :math:`\sigma^{n+1} = \sigma^n + \Delta t\,\dot\sigma`, with the velocity
+gradient taken at the half step (see :mod:`icesph.integration`). Plane strain in 2D: :math:`D_{zz} = 0` but
+:math:`\sigma_{zz}` evolves.
+"""
+
+import functools
+import math
+from dataclasses import dataclass
+from ..types import DeviceFunctions
+
+import warp as wp
+
+from ..types import mat_type
+from .objective import objective_helpers
+
+__all__ = ["LinearElastic", "elastic_device"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class LinearElastic:
+    """Isotropic linear elastic solid.
+
+    density: reference density rho0 [kg/m^3]; youngs_modulus: E [Pa]; poisson_ratio: nu [-], in (-1, 0.5).
+    """
+
+    density: float
+    youngs_modulus: float
+    poisson_ratio: float
+
+    def __post_init__(self):
+        if not self.density > 0:
+            raise ValueError(f"density must be > 0 kg/m^3, got {self.density}")
+        if not self.youngs_modulus > 0:
+            raise ValueError(f"youngs_modulus must be > 0 Pa, got {self.youngs_modulus}")
+        if not -1.0 < self.poisson_ratio < 0.5:
+            raise ValueError(f"poisson_ratio must be in (-1, 0.5), got {self.poisson_ratio}")
+
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2 (1 + nu)) [Pa]."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+    @property
+    def bulk_modulus(self) -> float:
+        """K = E / (3 (1 - 2 nu)) [Pa]."""
+        return self.youngs_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+
+    @property
+    def bulk_sound_speed(self) -> float:
+        """c0 = sqrt(K / rho0) [m/s], the speed used by the artificial viscosity."""
+        return math.sqrt(self.bulk_modulus / self.density)
+
+    @property
+    def p_wave_speed(self) -> float:
+        """c_p = sqrt((K + 4G/3) / rho0) [m/s], the fastest elastic wave: it sets the time step."""
+        return math.sqrt((self.bulk_modulus + 4.0 * self.shear_modulus / 3.0) / self.density)
+
+    def device_params(self, F):
+        p = elastic_device(F).Params()
+        p.shear_modulus = F(self.shear_modulus)
+        p.bulk_modulus = F(self.bulk_modulus)
+        return p
+
+    def strain_energy_density(self, stress):
+        """w = s:s / (4G) + tr(sigma)^2 / (18K) [J/m^3] for stresses of shape (..., 3, 3) (numpy)."""
+        import numpy as np
+
+        tr = np.trace(stress, axis1=-2, axis2=-1)
+        dev = stress - tr[..., None, None] / 3.0 * np.eye(3)
+        return np.einsum("...ij,...ij->...", dev, dev) / (4.0 * self.shear_modulus) + tr**2 / (
+            18.0 * self.bulk_modulus
+        )
+
+
+@functools.cache
+def elastic_device(F):
+    M = mat_type(F)
+    obj = objective_helpers(F)
+
+    @wp.struct
+    class Params:
+        shear_modulus: F
+        bulk_modulus: F
+
+    @wp.func
+    def update(sigma: M, grad_v: M, dt: F, p: Params) -> M:
+        d = obj.sym(grad_v)
+        tr = wp.trace(d)
+        eye = wp.identity(n=3, dtype=F)
+        rate = F(2.0) * p.shear_modulus * (d - tr / F(3.0) * eye) + p.bulk_modulus * tr * eye
+        return sigma + dt * (rate + obj.jaumann_spin_term(sigma, grad_v))
+
+    @wp.func
+    def energy_density(sigma: M, p: Params) -> F:
+        tr = wp.trace(sigma)
+        s = sigma - tr / F(3.0) * wp.identity(n=3, dtype=F)
+        return wp.ddot(s, s) / (F(4.0) * p.shear_modulus) + tr * tr / (F(18.0) * p.bulk_modulus)
+
+    return DeviceFunctions(Params=Params, update=update, energy_density=energy_density)

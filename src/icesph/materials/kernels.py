@@ -1,0 +1,43 @@
+"""The per-particle constitutive update: one kernel that calls a material's device function.
+
+The material is a small pure function ``update(sigma, grad_v, dt, params) -> sigma``; this launcher owns
+the array indexing, so laws never see a neighbour loop. It also forms the artificial stress of each solid
+particle from its new stress, which the momentum pass needs.
+"""
+
+import functools
+
+import warp as wp
+
+from ..sph.artificial_stress import artificial_stress_func
+from ..sph.params import sph_params_type
+from ..types import mat_type
+
+__all__ = ["constitutive_kernel"]
+
+
+@functools.cache
+def constitutive_kernel(dim: int, F, material_device):
+    M = mat_type(F)
+    P = sph_params_type(F)
+    art = artificial_stress_func(dim, F)
+    update = material_device.update
+    Params = material_device.Params
+
+    @wp.kernel(module="unique")
+    def constitutive(
+        sigma: wp.array(dtype=M),
+        grad_v: wp.array(dtype=M),
+        rho_new: wp.array(dtype=F),
+        p: P,
+        mp: Params,
+        # outputs
+        sigma_out: wp.array(dtype=M),
+        art_stress: wp.array(dtype=M),
+    ):
+        i = wp.tid()
+        s = update(sigma[i], grad_v[i], p.dt, mp)
+        sigma_out[i] = s
+        art_stress[i] = art(s, rho_new[i], p.stress_eps)
+
+    return constitutive

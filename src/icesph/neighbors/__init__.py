@@ -1,0 +1,5 @@
+"""Neighbour search: a hashed cell list rebuilt as the particles move, and the per-particle list built from it."""
+
+from .cell_list import NeighborList
+
+__all__ = ["NeighborList"]

@@ -1,0 +1,220 @@
+"""Run a case end to end: validate, build, step, record, plot, summarise.
+
+The output folder holds ``case.toml`` (the case as run, every default filled in), ``timeseries.csv``,
+``snapshots/*.h5`` with ``particles.xdmf``, ``summary.json`` and PNG plots. ``summary.json`` is written
+when the run starts (status ``running``) and rewritten at the end (``completed``, ``unstable`` or
+``interrupted``), always atomically.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time as _time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from ._warp import init, resolve_device
+from .builder import ModelBuilder
+from .cases.registry import case_module
+from .config.loader import resolved_toml
+from .diagnostics import Diagnostics
+from .errors import InstabilityError, OutputError
+from .integration import Solver, SolverOptions, stable_time_step
+from .io.atomic import atomic_write_json, atomic_write_text
+from .io.plots import plot_run
+from .io.snapshots import SnapshotWriter
+from .io.timeseries import TimeSeriesWriter, read_timeseries
+from .materials import LinearElastic
+
+__all__ = ["Simulation", "RunResult", "run_case", "prepare_output_dir"]
+
+_RUN_MARKERS = ("summary.json", "case.toml", "timeseries.csv")
+
+
+@dataclass
+class RunResult:
+    out_dir: Path
+    summary: dict
+    series: dict
+
+
+def solver_options(cfg) -> SolverOptions:
+    n = cfg.numerics
+    return SolverOptions(
+        cfl=n.cfl, visc_alpha=n.viscosity_alpha, visc_beta=n.viscosity_beta,
+        stress_eps=n.artificial_stress_epsilon, stress_n=n.artificial_stress_exponent, xsph_eps=n.xsph_epsilon,
+        velocity_gradient=n.velocity_gradient, gravity=tuple(cfg.physics.gravity),
+        kernel_correction=n.kernel_correction,
+    )
+
+
+class Simulation:
+    """A case built on a device: model, solver, the two states and the diagnostics."""
+
+    def __init__(self, cfg, device: str = "cpu"):
+        init()
+        self.cfg = cfg
+        self.device = resolve_device(device)
+        m = cfg.material
+        material = LinearElastic(density=m.density, youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio)
+        builder = ModelBuilder(
+            dim=cfg.case.dimension, spacing=cfg.numerics.spacing, h_over_dx=cfg.numerics.h_over_dx, material=material
+        )
+        self.case = case_module(cfg.setup.kind)
+        self.build = self.case.build(cfg, builder)
+        self.model, velocity = builder.finalize(device=self.device, precision=cfg.numerics.precision)
+        self.options = solver_options(cfg)
+        self.dt = stable_time_step(self.model, self.options.cfl, float(np.abs(velocity).max(initial=0.0)))
+        self.solver = Solver(self.model, self.options, self.dt)
+        first = self.model.state(velocity)
+        self.state = self.solver.prime(first, self.model.state())
+        self.spare = first
+        self.diagnostics = Diagnostics(self.model, self.build.probes)
+        self.step_count = 0
+
+    @property
+    def time(self) -> float:
+        return self.step_count * self.dt
+
+    def advance(self, steps: int) -> None:
+        for _ in range(steps):
+            self.solver.step(self.state, self.spare)
+            self.state, self.spare = self.spare, self.state
+        self.step_count += steps
+
+    def instability_message(self, code: int) -> str:
+        x = self.state.particle_x.numpy()
+        if code > 0:
+            i = code - 1
+            v = self.state.particle_v.numpy()[i]
+            return (
+                f"run went unstable at step {self.step_count} (t = {self.time:.6g} s): particle {i} at "
+                f"x = ({x[i][0]:.6g}, {x[i][1]:.6g}, {x[i][2]:.6g}) m has velocity "
+                f"({v[0]:.3g}, {v[1]:.3g}, {v[2]:.3g}) m/s (limit: the P-wave speed "
+                f"{self.model.material.p_wave_speed:.4g} m/s). Try a smaller numerics.cfl or more viscosity."
+            )
+        i = -code - 1
+        return (
+            f"neighbour list overflow at step {self.step_count} (t = {self.time:.6g} s): particle {i} at "
+            f"x = ({x[i][0]:.6g}, {x[i][1]:.6g}, {x[i][2]:.6g}) m has more than "
+            f"{self.solver.neighbors.max_neighbors} neighbours within 2h: the particles have clumped."
+        )
+
+
+def prepare_output_dir(out_dir: Path, overwrite: bool) -> None:
+    """Create ``out_dir``; refuse one holding another run unless ``overwrite``; check it is writable."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise OutputError(f"output folder {out_dir} exists and is not a folder")
+    if out_dir.is_dir() and any((out_dir / m).exists() for m in _RUN_MARKERS):
+        if not overwrite:
+            raise OutputError(
+                f"output folder {out_dir} already holds a run; pass --overwrite to replace it or --out to choose another"
+            )
+        for name in (*_RUN_MARKERS, "particles.xdmf"):
+            (out_dir / name).unlink(missing_ok=True)
+        snaps = out_dir / "snapshots"
+        if snaps.is_dir():
+            for f in snaps.glob("snap_*.h5"):
+                f.unlink()
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = out_dir / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"x")
+        probe.unlink()
+    except OSError as e:
+        raise OutputError(f"output folder {out_dir} is not writable: {e.strerror or e}") from None
+
+
+def _progress(total_steps: int, enabled: bool):
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    return Progress(
+        TextColumn("[bold]t = {task.fields[t]:.4g} s"),
+        BarColumn(),
+        TextColumn("step {task.completed:.0f}/{task.total:.0f}"),
+        TextColumn("{task.fields[rate]:.3g} particle-steps/s"),
+        TimeRemainingColumn(),
+        disable=not enabled,
+        transient=False,
+    )
+
+
+def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool = False,
+             progress: bool | None = None, plots: bool = True, log=print) -> RunResult:
+    """Run ``cfg`` into ``out_dir``. Raises OutputError before any work if the folder cannot be used,
+    and InstabilityError (after writing everything so far and a last snapshot) if the run blows up."""
+    out_dir = Path(out_dir)
+    prepare_output_dir(out_dir, overwrite)
+    sim = Simulation(cfg, device)
+    model, dt = sim.model, sim.dt
+    t_cfg = cfg.time
+    total = int(math.ceil(t_cfg.end_time / dt - 1e-9))
+    out_every = max(1, int(round(t_cfg.output_interval / dt)))
+    snap_every = max(out_every, int(round(t_cfg.snapshot_interval / dt / out_every)) * out_every)
+    check_every = max(1, min(t_cfg.check_interval_steps, out_every))
+
+    atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))
+    summary = {
+        "status": "running", "case": cfg.case.name, "icesph_version": __version__, "device": sim.device,
+        "precision": cfg.numerics.precision, "particles": model.particle_count,
+        "solid_particles": model.solid_count, "dt": dt, "steps": 0, "end_time": t_cfg.end_time,
+    }
+    atomic_write_json(out_dir / "summary.json", summary)
+    columns = ["time", "step", "dt", "kinetic_energy", "strain_energy"] + [p.name for p in sim.build.probes]
+    ts = TimeSeriesWriter(out_dir / "timeseries.csv", columns)
+    snaps = SnapshotWriter(out_dir, model.host["x0"], model.host["body"])
+
+    def record(snapshot: bool):
+        row = {"time": sim.time, "step": sim.step_count, "dt": dt, **sim.diagnostics.sample(sim.state)}
+        ts.write(row)
+        if snapshot:
+            snaps.write(sim.step_count, sim.time, sim.state.to_numpy())
+
+    if progress is None:
+        progress = sys.stderr.isatty()
+    log(f"icesph {__version__}: case {cfg.case.name!r}, {model.particle_count} particles "
+        f"({model.solid_count} solid), dt = {dt:.4g} s, {total} steps, device {sim.device}")
+    record(snapshot=True)
+    wall0 = _time.perf_counter()
+    status = "completed"
+    try:
+        with _progress(total, progress) as bar:
+            task = bar.add_task("run", total=total, t=0.0, rate=0.0)
+            while sim.step_count < total:
+                n = min(check_every - sim.step_count % check_every, total - sim.step_count)
+                sim.advance(n)
+                code = sim.solver.check()
+                if code:
+                    status = "unstable"
+                    snaps.write(sim.step_count, sim.time, sim.state.to_numpy())
+                    raise InstabilityError(
+                        sim.instability_message(code)
+                        + f" Everything up to here is kept in {out_dir}; the last snapshot holds the bad state."
+                    )
+                if sim.step_count % out_every == 0 or sim.step_count == total:
+                    record(snapshot=sim.step_count % snap_every == 0 or sim.step_count == total)
+                wall = _time.perf_counter() - wall0
+                bar.update(task, completed=sim.step_count, t=sim.time,
+                           rate=model.particle_count * sim.step_count / max(wall, 1e-9))
+    except KeyboardInterrupt:
+        status = "interrupted"
+        raise
+    finally:
+        wall = _time.perf_counter() - wall0
+        ts.close()
+        summary.update(
+            status=status, steps=sim.step_count, simulated_time=sim.time, wall_seconds=wall,
+            particle_steps_per_second=model.particle_count * sim.step_count / max(wall, 1e-9),
+        )
+        atomic_write_json(out_dir / "summary.json", summary)
+    series = read_timeseries(out_dir / "timeseries.csv")
+    if plots:
+        plot_run(out_dir, series, sim.build.probes, sim.build.reference, sim.build.reference_label)
+    log(f"done: {sim.step_count} steps in {wall:.1f} s "
+        f"({summary['particle_steps_per_second']:.3g} particle-steps/s); output in {out_dir}")
+    return RunResult(out_dir, summary, series)

@@ -1,0 +1,69 @@
+r"""Cubic B-spline kernel (Monaghan & Lattanzio 1985) as Warp device functions.
+
+.. math::
+
+    W(r, h) = \sigma_d \begin{cases}
+        1 - \tfrac32 q^2 + \tfrac34 q^3 & 0 \le q < 1 \\
+        \tfrac14 (2 - q)^3             & 1 \le q < 2 \\
+        0                              & q \ge 2
+    \end{cases}, \qquad q = r / h,
+
+with :math:`\sigma_2 = 10 / (7 \pi h^2)` and :math:`\sigma_3 = 1 / (\pi h^3)`. The normalisation
+:math:`\sigma_d` is computed once on the host (:func:`kernel_normalisation`) and passed in, so the device
+functions are the same for 2D and 3D. The support radius is :math:`2h`.
+"""
+
+import functools
+import math
+from ..types import DeviceFunctions
+
+import warp as wp
+
+__all__ = ["kernel_normalisation", "kernel_value", "cubic_spline"]
+
+
+def kernel_normalisation(dim: int, h: float) -> float:
+    """:math:`\\sigma_d` of the cubic B-spline, [1/m^dim]."""
+    if dim == 2:
+        return 10.0 / (7.0 * math.pi * h * h)
+    if dim == 3:
+        return 1.0 / (math.pi * h**3)
+    raise ValueError(f"dimension must be 2 or 3, got {dim}")
+
+
+def kernel_value(dim: int, r: float, h: float) -> float:
+    """Host-side W(r, h), used for constants such as W(dx, h) of the artificial stress."""
+    q = r / h
+    s = kernel_normalisation(dim, h)
+    if q < 1.0:
+        return s * (1.0 - 1.5 * q * q + 0.75 * q**3)
+    if q < 2.0:
+        return s * 0.25 * (2.0 - q) ** 3
+    return 0.0
+
+
+@functools.cache
+def cubic_spline(F):
+    """Device functions ``w(r, inv_h, norm)`` and ``dwdr(r, inv_h, norm)`` for scalar type ``F``."""
+
+    @wp.func
+    def w(r: F, inv_h: F, norm: F) -> F:
+        q = r * inv_h
+        if q < F(1.0):
+            return norm * (F(1.0) - F(1.5) * q * q + F(0.75) * q * q * q)
+        if q < F(2.0):
+            t = F(2.0) - q
+            return norm * F(0.25) * t * t * t
+        return F(0.0)
+
+    @wp.func
+    def dwdr(r: F, inv_h: F, norm: F) -> F:
+        q = r * inv_h
+        if q < F(1.0):
+            return norm * inv_h * (F(-3.0) * q + F(2.25) * q * q)
+        if q < F(2.0):
+            t = F(2.0) - q
+            return norm * inv_h * F(-0.75) * t * t
+        return F(0.0)
+
+    return DeviceFunctions(w=w, dwdr=dwdr)

@@ -1,0 +1,112 @@
+r"""Second pair pass: the momentum equation (paper Eq. 6) and the closing half kick.
+
+.. math::
+
+    a_i = \sum_j m_j\left(\frac{\sigma_i}{\rho_i^2} + \frac{\sigma_j}{\rho_j^2} - \Pi_{ij} I
+          + f_{ij}^n (R_i + R_j)\right)\nabla_i W_{ij} + g + b_i(t)
+
+with tension-positive stress, :math:`f_{ij} = W_{ij}/W(\Delta d, h)`, the artificial stress :math:`R` of
+:mod:`icesph.sph.artificial_stress`, the body load :math:`b_i` of the case and Monaghan's viscosity
+
+.. math::
+
+    \Pi_{ij} = \frac{-\alpha \bar c \mu_{ij} + \beta\mu_{ij}^2}{\bar\rho_{ij}}, \quad
+    \mu_{ij} = \frac{h\, v_{ij}\cdot x_{ij}}{r_{ij}^2 + 0.01 h^2} \text{ if } v_{ij}\cdot x_{ij} < 0 \text{ else } 0,
+
+Optionally (``kernel_correction``) the stress terms carry the correction matrices of
+:mod:`icesph.sph.rates`, :math:`\sigma_i B_i/\rho_i^2 + \sigma_j B_j/\rho_j^2`, which keeps the pair force
+antisymmetric (momentum is conserved) and restores the gradient's first-order consistency near free
+surfaces. The viscosity is applied between solid particles only (free slip at walls and bodies, paper Sec. 3.3). Velocities in the
+viscosity are the half-step ones. The kernel then closes the velocity-Verlet step,
+:math:`v^{n+1} = v^n + \tfrac{\Delta t}{2}(a^n + a^{n+1})`, and flags a non-finite or runaway velocity.
+"""
+
+import functools
+
+import warp as wp
+
+from ..types import mat_type, vec_type
+from .kernel_function import cubic_spline
+from .params import sph_params_type
+
+__all__ = ["momentum_kernel"]
+
+
+@functools.cache
+def momentum_kernel(F, kernel_correction: bool):
+    V, M = vec_type(F), mat_type(F)
+    P = sph_params_type(F)
+    kern = cubic_spline(F)
+
+    @wp.kernel(module="unique")
+    def momentum(
+        x: wp.array(dtype=V),
+        v: wp.array(dtype=V),
+        a: wp.array(dtype=V),
+        rho: wp.array(dtype=F),
+        sigma: wp.array(dtype=M),
+        art_stress: wp.array(dtype=M),
+        correction: wp.array(dtype=M),
+        mass: wp.array(dtype=F),
+        load: wp.array(dtype=V),
+        nbr_count: wp.array(dtype=wp.int32),
+        nbr_index: wp.array2d(dtype=wp.int32),
+        step_in: wp.array(dtype=wp.int32),
+        solid_count: int,
+        kick: F,
+        speed_limit: F,
+        p: P,
+        # outputs
+        v_out: wp.array(dtype=V),
+        a_out: wp.array(dtype=V),
+        step_out: wp.array(dtype=wp.int32),
+        unstable: wp.array(dtype=wp.int32),
+    ):
+        i = wp.tid()
+        if i == 0:
+            step_out[0] = step_in[0] + 1
+        half_dt = F(0.5) * p.dt
+        xi = x[i]
+        vi = v[i] + half_dt * a[i]
+        rhoi = rho[i]
+        si = sigma[i] / (rhoi * rhoi)
+        if wp.static(kernel_correction):
+            si = si * correction[i]
+        ri = art_stress[i]
+        acc = V()
+        for k in range(nbr_count[i]):
+            j = nbr_index[i, k]
+            xij = xi - x[j]
+            r = wp.length(xij)
+            w = kern.w(r, p.inv_h, p.kernel_norm)
+            gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
+            rhoj = rho[j]
+            f = w * p.inv_w_dx
+            fn = F(1.0)
+            for _ in range(p.stress_n):
+                fn = fn * f
+            sj = sigma[j] / (rhoj * rhoj)
+            if wp.static(kernel_correction):
+                sj = sj * correction[j]
+            t = si + sj + fn * (ri + art_stress[j])
+            acc += mass[j] * (t * gradw)
+            if j < solid_count:
+                vij = vi - (v[j] + half_dt * a[j])
+                vr = wp.dot(vij, xij)
+                if vr < F(0.0):
+                    mu = p.h * vr / (r * r + F(0.01) * p.h * p.h)
+                    pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
+                    acc -= (mass[j] * pi_ij) * gradw
+        acc += p.gravity
+        step = step_in[0] + 1
+        t_new = F(step) * p.dt
+        if t_new >= p.load_t_start and t_new <= p.load_t_end:
+            acc += load[i]
+        vn = v[i] + kick * (a[i] + acc)
+        a_out[i] = acc
+        v_out[i] = vn
+        speed = wp.length(vn)
+        if not (speed <= speed_limit):
+            unstable[0] = i + 1
+
+    return momentum

@@ -1,0 +1,142 @@
+r"""First pair pass of a step: velocity gradient, continuity, XSPH and the position update.
+
+For a solid particle :math:`i`, with half-step velocities :math:`v^{n+1/2} = v^n + \tfrac{\Delta t}{2} a^n`
+(formed on the fly for every neighbour), :math:`x_{ij} = x_i - x_j`, :math:`V_j = m_j/\rho_j`:
+
+* Velocity gradient :math:`L_i = \nabla v` (:math:`L_{ab} = \partial v_a/\partial x_b`), either
+
+  - SFDI (paper Eq. 8; Ma 2008), written for 2D and 3D alike as the least-squares fit of a linear
+    velocity field: :math:`L_i = A_i N_i^{-1}` with
+    :math:`A_i = \sum_j (v_j - v_i) \otimes x_{ji} W_{ij} / r_{ij}^2` and
+    :math:`N_i = \sum_j x_{ji} \otimes x_{ji} W_{ij} / r_{ij}^2`. In 2D, Eq. 8 is exactly this with the
+    2x2 inverse written out; the zz entry of N is set to a positive value (the z column of A is zero). SFDI is exact for
+    linear velocity fields, also at free surfaces.
+  - plain SPH: :math:`L_i = \sum_j V_j (v_j - v_i) \otimes \nabla_i W_{ij}`.
+
+* Continuity (paper Eq. 5): :math:`\dot\rho_i = \rho_i \sum_j V_j (v_i - v_j)\cdot\nabla_i W_{ij}`.
+  (Eq. 5 as printed carries :math:`m_i` in front; :math:`\rho_i` is what makes it dimensionally right.)
+* XSPH (paper Eq. 7): :math:`\dot x_i = v_i + \bar\varepsilon \sum_{j \in \text{solid}} V_j (v_j - v_i) W_{ij}`.
+
+Body particles take part with their body's velocity; they are skipped by XSPH (free slip). They are
+moved with their body's prescribed velocity. Clamp particles (indices ``[solid_count, strained_count)``)
+also get a velocity gradient: they are solid material held at the body's motion, and their stress comes
+from their own deformation (see :mod:`icesph.boundaries`).
+
+A first-order kernel-gradient correction matrix
+:math:`B_i = \left(\sum_j V_j x_{ji} \otimes \nabla_i W_{ij}\right)^{-1}` is formed here too (the
+momentum pass may use it; it is the identity for a full, regular neighbourhood).
+"""
+
+import functools
+
+import warp as wp
+
+from ..types import mat_type, vec_type
+from .kernel_function import cubic_spline
+from .params import sph_params_type
+
+__all__ = ["rates_kernel", "GRADIENTS"]
+
+GRADIENTS = ("sfdi", "sph")
+
+
+@functools.cache
+def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
+    if gradient not in GRADIENTS:
+        raise ValueError(f"velocity gradient must be one of {GRADIENTS}, got {gradient!r}")
+    V, M = vec_type(F), mat_type(F)
+    P = sph_params_type(F)
+    kern = cubic_spline(F)
+    use_sfdi = gradient == "sfdi"
+
+    @wp.kernel(module="unique")
+    def rates(
+        x: wp.array(dtype=V),
+        v: wp.array(dtype=V),
+        a: wp.array(dtype=V),
+        rho: wp.array(dtype=F),
+        mass: wp.array(dtype=F),
+        body: wp.array(dtype=wp.int32),
+        body_velocity: wp.array(dtype=V),
+        nbr_count: wp.array(dtype=wp.int32),
+        nbr_index: wp.array2d(dtype=wp.int32),
+        solid_count: int,
+        strained_count: int,
+        p: P,
+        # outputs
+        x_out: wp.array(dtype=V),
+        v_out: wp.array(dtype=V),
+        rho_out: wp.array(dtype=F),
+        grad_v: wp.array(dtype=M),
+        correction: wp.array(dtype=M),
+    ):
+        i = wp.tid()
+        half_dt = F(0.5) * p.dt
+        vi = V()
+        if i >= solid_count:
+            vb = body_velocity[body[i]]
+            x_out[i] = x[i] + p.dt * vb
+            v_out[i] = vb
+            if i >= strained_count:
+                return
+            vi = vb
+        else:
+            vi = v[i] + half_dt * a[i]
+        xi = x[i]
+        rhoi = rho[i]
+        drho = F(0.0)
+        xsph = V()
+        lhs = M()
+        nmat = M()
+        bmat = M()
+        for k in range(nbr_count[i]):
+            j = nbr_index[i, k]
+            vj = V()
+            is_solid = j < solid_count
+            if is_solid:
+                vj = v[j] + half_dt * a[j]
+            else:
+                vj = body_velocity[body[j]]
+            xij = xi - x[j]
+            r = wp.length(xij)
+            w = kern.w(r, p.inv_h, p.kernel_norm)
+            gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
+            vol = mass[j] / rho[j]
+            vji = vj - vi
+            drho += vol * wp.dot(-vji, gradw)
+            bmat += vol * wp.outer(-xij, gradw)
+            if is_solid:
+                xsph += vol * w * vji
+            if wp.static(use_sfdi):
+                b = -xij * (w / (r * r))
+                lhs += wp.outer(vji, b)
+                nmat += wp.outer(-xij, b)
+            else:
+                lhs += vol * wp.outer(vji, gradw)
+        g = lhs
+        if wp.static(use_sfdi):
+            if wp.static(dim == 2):
+                # no z neighbours in plane strain: any positive zz entry leaves the xy block's inverse as is
+                nmat[2, 2] = F(0.5) * (nmat[0, 0] + nmat[1, 1])
+            scale = wp.trace(nmat) / F(3.0)
+            # a particle whose neighbours do not span the space (e.g. all on a line) gets no gradient
+            if wp.determinant(nmat) > F(1.0e-6) * scale * scale * scale:
+                g = lhs * wp.inverse(nmat)
+            else:
+                g = M()
+        if wp.static(dim == 2):
+            bmat[2, 2] = F(1.0)
+        cinv = wp.identity(n=3, dtype=F)
+        if wp.determinant(bmat) > F(0.01):
+            cinv = wp.inverse(bmat)
+        if wp.static(kernel_correction):
+            correction[i] = wp.transpose(cinv)
+            if wp.static(not use_sfdi):
+                g = g * cinv
+        grad_v[i] = g
+        if i < solid_count:
+            rho_out[i] = rhoi + p.dt * rhoi * drho
+            x_out[i] = xi + p.dt * (vi + p.xsph_eps * xsph)
+
+    return rates
+

@@ -1,0 +1,136 @@
+"""Model (what does not change during a run) and State (what the time step advances).
+
+Particles are stored as one struct of arrays. The deformable solid (the ice) comes first, indices
+``[0, solid_count)``; then the particles of clamps, ``[solid_count, strained_count)``; then the dummy
+particles of walls and rigid bodies, ``[strained_count, particle_count)``; body particles are tagged with
+their body in ``particle_body``. Kernels for the solid and for the
+dummies are therefore launched over contiguous ranges and never branch on the particle kind.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import warp as wp
+
+from .types import mat_type, numpy_dtype, vec_type
+
+__all__ = ["Body", "Model", "State"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Body:
+    """A wall or rigid body made of dummy particles.
+
+    name: used in output columns; velocity: prescribed translation velocity [m/s], shape (3,)
+    (zero for a clamp or a fixed wall); kind: how its particles act on the solid:
+
+    * ``"dummy"``: dummy particles whose stress is interpolated from the solid (paper Eq. 9), with free
+      slip. For walls, bearings, slopes and hulls: a body the ice presses on and slides along.
+    * ``"clamp"``: solid material held at the body's motion. Its particles keep a stress of their own,
+      from their own strain rate, so the solid is built in (zero displacement inside the clamp). Eq. 9's
+      interpolated stress carries no moment across a clamped root: it copies the root's stress into the
+      wall, so a uniform shear there meets no resistance, and a clamped plate swings about its root.
+    """
+
+    name: str
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    kind: str = "dummy"
+
+    def __post_init__(self):
+        if self.kind not in ("dummy", "clamp"):
+            raise ValueError(f"body {self.name!r}: kind must be 'dummy' or 'clamp', got {self.kind!r}")
+
+
+@dataclass(kw_only=True)
+class Model:
+    """Static description of a particle system on one device.
+
+    dim: 2 (plane strain, per metre of depth) or 3; spacing: initial particle spacing dx [m];
+    smoothing_length: h [m]; particle_mass [kg] (per metre in 2D), shape (n,); particle_x0: reference
+    positions [m], (n, 3); particle_rho0: reference density [kg/m^3], (n,); particle_body: -1 for the
+    deformable solid, else the body index, (n,); particle_load: external load as an acceleration [m/s^2]
+    acting while ``load_window`` holds, (n, 3); body_velocity: prescribed body velocities [m/s], (bodies, 3).
+    """
+
+    dim: int
+    precision: str
+    device: str
+    spacing: float
+    smoothing_length: float
+    material: object
+    solid_count: int
+    strained_count: int
+    particle_count: int
+    bodies: list[Body]
+    particle_mass: wp.array
+    particle_x0: wp.array
+    particle_rho0: wp.array
+    particle_body: wp.array
+    particle_load: wp.array
+    body_velocity: wp.array
+    load_window: tuple[float, float] = (0.0, 0.0)
+    host: dict = field(default_factory=dict)
+
+    @property
+    def scalar(self):
+        return wp.float64 if self.precision == "float64" else wp.float32
+
+    @property
+    def dummy_count(self) -> int:
+        return self.particle_count - self.strained_count
+
+    def state(self, velocity: np.ndarray | None = None) -> State:
+        """A new state at the reference configuration, at rest unless ``velocity`` (n, 3) is given."""
+        F = self.scalar
+        n = self.particle_count
+        s = State.allocate(n, F, self.device)
+        wp.copy(s.particle_x, self.particle_x0)
+        wp.copy(s.particle_rho, self.particle_rho0)
+        if velocity is not None:
+            s.particle_v.assign(np.asarray(velocity, dtype=numpy_dtype(F)))
+        return s
+
+
+@dataclass(kw_only=True)
+class State:
+    """Dynamic particle data, advanced by :meth:`icesph.solver.Solver.step`.
+
+    particle_x: positions [m], (n, 3); particle_v: velocities [m/s], (n, 3); particle_a: accelerations of
+    the last force evaluation [m/s^2], (n, 3); particle_rho: density [kg/m^3], (n,); particle_stress:
+    Cauchy stress, tension positive [Pa], (n, 3, 3); step: the step counter, (1,) int32 on the device
+    (time = step * dt).
+    """
+
+    particle_x: wp.array
+    particle_v: wp.array
+    particle_a: wp.array
+    particle_rho: wp.array
+    particle_stress: wp.array
+    step: wp.array
+
+    FIELDS = ("particle_x", "particle_v", "particle_a", "particle_rho", "particle_stress", "step")
+
+    @classmethod
+    def allocate(cls, n: int, F, device) -> State:
+        V, M = vec_type(F), mat_type(F)
+        return cls(
+            particle_x=wp.zeros(n, dtype=V, device=device),
+            particle_v=wp.zeros(n, dtype=V, device=device),
+            particle_a=wp.zeros(n, dtype=V, device=device),
+            particle_rho=wp.zeros(n, dtype=F, device=device),
+            particle_stress=wp.zeros(n, dtype=M, device=device),
+            step=wp.zeros(1, dtype=wp.int32, device=device),
+        )
+
+    def copy_from(self, other: State) -> None:
+        for name in self.FIELDS:
+            wp.copy(getattr(self, name), getattr(other, name))
+
+    def to_numpy(self) -> dict[str, np.ndarray]:
+        return {name: getattr(self, name).numpy() for name in self.FIELDS}
+
+    def assign(self, arrays: dict[str, np.ndarray]) -> None:
+        for name in self.FIELDS:
+            getattr(self, name).assign(arrays[name])

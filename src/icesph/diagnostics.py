@@ -1,7 +1,7 @@
 r"""Quantities recorded at output steps (never inside the step): energies and material-point probes.
 
 Kinetic energy :math:`\sum_i \tfrac12 m_i |v_i|^2` and strain energy :math:`\sum_i V_i w(\sigma_i)` over the
-solid, with :math:`V_i = m_i/\rho_i` and the material's strain energy density :math:`w` [J] (per metre in
+solid, with :math:`V_i = m_i/\rho_i` (the strain energy includes the strained clamp particles) and the material's strain energy density :math:`w` [J] (per metre in
 2D). A probe follows the material point that starts at its point: the displacement of the solid particles
 within the kernel support of that point, weighted by :math:`W(|X_j - X_p|)` in the reference configuration.
 """
@@ -33,15 +33,15 @@ def _kernels(F):
         sigma: wp.array(dtype=M),
         mass: wp.array(dtype=F),
         mp: mat.Params,
+        solid_count: int,
         # outputs
         out: wp.array(dtype=wp.float64),
     ):
         i = wp.tid()
         vi = v[i]
-        kinetic = F(0.5) * mass[i] * wp.dot(vi, vi)
-        strain = mass[i] / rho[i] * mat.energy_density(sigma[i], mp)
-        wp.atomic_add(out, 0, wp.float64(kinetic))
-        wp.atomic_add(out, 1, wp.float64(strain))
+        if i < solid_count:
+            wp.atomic_add(out, 0, wp.float64(F(0.5) * mass[i] * wp.dot(vi, vi)))
+        wp.atomic_add(out, 1, wp.float64(mass[i] / rho[i] * mat.energy_density(sigma[i], mp)))
 
     @wp.kernel(module="unique")
     def probes(
@@ -97,8 +97,9 @@ class Diagnostics:
         m = self.model
         self._energy_out.zero_()
         wp.launch(
-            self._energies, m.solid_count,
-            inputs=[state.particle_v, state.particle_rho, state.particle_stress, m.particle_mass, self._mat_params],
+            self._energies, m.strained_count,
+            inputs=[state.particle_v, state.particle_rho, state.particle_stress, m.particle_mass, self._mat_params,
+                    m.solid_count],
             outputs=[self._energy_out], device=m.device,
         )
         out = {}

@@ -90,8 +90,11 @@ class Simulation:
     def instability_message(self, code: int) -> str:
         x = self.state.particle_x.numpy()
         if code > 0:
-            i = code - 1
-            v = self.state.particle_v.numpy()[i]
+            v_all = self.state.particle_v.numpy()[: self.model.solid_count]
+            speed = np.linalg.norm(v_all, axis=1)
+            bad = np.nonzero(~np.isfinite(speed))[0]
+            i = int(bad[0]) if len(bad) else int(np.argmax(speed))
+            v = v_all[i]
             return (
                 f"run went unstable at step {self.step_count} (t = {self.time:.6g} s): particle {i} at "
                 f"x = ({x[i][0]:.6g}, {x[i][1]:.6g}, {x[i][2]:.6g}) m has velocity "

@@ -27,18 +27,18 @@ def dummy_stress_kernel(dim: int, F):
 
     @wp.kernel(module="unique")
     def dummy_stress(
+        tid_offset: int,
         x: wp.array(dtype=V),
         rho: wp.array(dtype=F),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         solid_count: int,
-        first_dummy: int,
         p: P,
         # outputs
         sigma: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
     ):
-        i = wp.tid() + first_dummy
+        i = wp.tid() + tid_offset
         xi = x[i]
         acc = M()
         wsum = F(0.0)

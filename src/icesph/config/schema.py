@@ -36,7 +36,9 @@ class Numerics(Strict):
     cfl: float = Field(0.3, gt=0, le=1.0, description="Courant number on the P-wave speed [-]")
     precision: Literal["float64", "float32"] = "float64"
     velocity_gradient: Literal["sfdi", "sph"] = Field("sfdi", description="SFDI (paper Eq. 8) or plain SPH")
-    kernel_correction: bool = Field(False, description="kernel-gradient correction in the momentum equation")
+    kernel_correction: bool = Field(
+        True, description="first-order kernel-gradient correction of Eq. 6 (false: the paper's plain Eq. 6)"
+    )
     viscosity_alpha: float = Field(1.0, ge=0, description="Monaghan artificial viscosity alpha [-]")
     viscosity_beta: float = Field(1.0, ge=0, description="Monaghan artificial viscosity beta [-]")
     artificial_stress_epsilon: float = Field(0.3, ge=0, le=1.0, description="artificial stress epsilon [-]")

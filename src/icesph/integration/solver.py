@@ -8,15 +8,15 @@ Given :math:`x^n, v^n, a^n, \rho^n, \sigma^n` (``state_in``), one step computes
    :math:`x^{n+1} = x^n + \Delta t\,(v^{n+1/2} + \text{XSPH})` (:mod:`icesph.sph.rates`);
 3. the constitutive update :math:`\sigma^{n+1} = \sigma^n + \Delta t\,\dot\sigma(\sigma^n, L^{n+1/2})`
    (:mod:`icesph.materials.kernels`);
-4. the neighbour list at :math:`x^{n+1}` (:mod:`icesph.neighbors`), shared by step 5 and by step 2 of the
-   next step: one neighbour structure per step;
+4. the neighbour list at :math:`x^{n+1}` (:mod:`icesph.neighbors`; rebuilt only when a particle has moved
+   more than half the skin), shared by step 5 and by step 2 of the next step;
 5. the dummy-particle stresses by Eq. 9 (:mod:`icesph.boundaries.dummy`);
 6. :math:`a^{n+1}` from the momentum equation and :math:`v^{n+1} = v^{n+1/2} + \tfrac{\Delta t}{2}a^{n+1}`
    (:mod:`icesph.sph.momentum`).
 
 For a linear elastic solid this is the Störmer-Verlet scheme: second order and symplectic (the energy test
-checks that). :meth:`Solver.step` launches kernels only: no allocation, no host copy, no branch on device
-data, so it can be captured into a CUDA graph (:meth:`Solver.capture`).
+checks that). :meth:`Solver.step` replays a recorded launch plan (:mod:`icesph.integration.launcher`): no allocation,
+no host copy, no branch on device data, so it can be captured into a CUDA graph (:meth:`Solver.capture`).
 """
 
 from __future__ import annotations
@@ -36,6 +36,7 @@ from ..sph.params import sph_params_type
 from ..sph.rates import rates_kernel
 from ..state import Model, State
 from ..types import mat_type, vec_type
+from .launcher import LaunchPlan
 
 __all__ = ["Solver", "SolverOptions", "stable_time_step"]
 
@@ -48,7 +49,8 @@ class SolverOptions:
     stress_eps, stress_n: artificial stress epsilon and exponent n (paper: 0.3, 4); xsph_eps: XSPH
     epsilon-bar (paper: 0.1); velocity_gradient: "sfdi" (paper Eq. 8) or "sph"; gravity [m/s^2];
     max_neighbors: capacity of each particle's neighbour list (None: from h/dx and the dimension);
-    kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix.
+    kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix;
+    neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step).
     """
 
     cfl: float = 0.3
@@ -60,7 +62,8 @@ class SolverOptions:
     velocity_gradient: str = "sfdi"
     gravity: tuple[float, float, float] = (0.0, 0.0, 0.0)
     max_neighbors: int | None = None
-    kernel_correction: bool = False
+    kernel_correction: bool = True
+    neighbor_skin: float = 0.2
 
 
 def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0) -> float:
@@ -94,8 +97,9 @@ class Solver:
         self.params = self._build_params(dt)
         self.speed_limit = F(mat.p_wave_speed)
 
-        max_nbr = options.max_neighbors or _default_max_neighbors(model.dim, h / model.spacing)
-        self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev)
+        skin = options.neighbor_skin * h
+        max_nbr = options.max_neighbors or _default_max_neighbors(model.dim, (2.0 * h + skin) / (2.0 * model.spacing))
+        self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin)
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
@@ -107,6 +111,8 @@ class Solver:
         self._dummy = dummy_stress_kernel(model.dim, F)
         self._momentum = momentum_kernel(F, options.kernel_correction)
         self._graphs: dict = {}
+        self._plans: dict = {}
+        self._plan_states: list = []
 
     def _build_params(self, dt: float):
         F, model, options, mat = self.F, self.model, self.options, self.model.material
@@ -130,41 +136,63 @@ class Solver:
         return p
 
     # -- the pieces of a step -------------------------------------------------------------------------
-    def _forces(self, s_in: State, s_out: State, kick: float, step_out: wp.array) -> None:
+    def _plan_kinematics(self, plan: LaunchPlan, s_in: State, s_out: State, params) -> None:
+        """Velocity gradient, density and positions at the new step, then the constitutive update."""
+        m, nb = self.model, self.neighbors
+        plan.add(
+            self._rates, m.particle_count,
+            [s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
+             m.particle_body, m.body_velocity, nb.count, nb.index, m.solid_count, m.strained_count, params],
+            [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction],
+            offset=0,
+        )
+        plan.add(
+            self._constitutive, m.strained_count,
+            [s_in.particle_stress, self.grad_v, s_out.particle_rho, params, self._material_params],
+            [s_out.particle_stress, self.art_stress],
+            offset=0,
+        )
+
+    def _plan_forces(self, plan: LaunchPlan, s_in: State, s_out: State, kick: float, step_out: wp.array) -> None:
         """Neighbours, dummy stresses and accelerations at ``s_out``'s positions and stresses."""
-        m, nb, dev = self.model, self.neighbors, self.model.device
-        nb.build(s_out.particle_x)
-        if m.dummy_count:
-            wp.launch(
-                self._dummy,
-                m.dummy_count,
-                inputs=[s_out.particle_x, s_out.particle_rho, nb.count, nb.index, m.solid_count,
-                        m.strained_count, self.params],
-                outputs=[s_out.particle_stress, self.art_stress],
-                device=dev,
-            )
-        wp.launch(
-            self._momentum,
-            m.solid_count,
-            inputs=[
-                s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
-                self.art_stress, self.correction, m.particle_mass, m.particle_load, nb.count, nb.index, s_in.step,
-                m.solid_count, self.F(kick), self.speed_limit, self.params,
-            ],
-            outputs=[s_out.particle_v, s_out.particle_a, step_out, self.unstable],
-            device=dev,
+        m, nb = self.model, self.neighbors
+        nb.add_to_plan(plan, s_out.particle_x)
+        plan.add(
+            self._dummy, m.dummy_count,
+            [s_out.particle_x, s_out.particle_rho, nb.count, nb.index, m.solid_count, self.params],
+            [s_out.particle_stress, self.art_stress],
+            offset=m.strained_count,
+        )
+        plan.add(
+            self._momentum, m.solid_count,
+            [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
+             self.art_stress, self.correction, m.particle_mass, m.particle_load, nb.count, nb.index, s_in.step,
+             m.solid_count, self.F(kick), self.speed_limit, self.params],
+            [s_out.particle_v, s_out.particle_a, step_out, self.unstable],
+            offset=0,
         )
 
     def prime(self, state: State, scratch: State) -> State:
-        """Prepare a fresh state for stepping: neighbour list, dummy stresses, artificial stress, a^0.
-
-        Returns the primed state (``scratch``, holding a copy of ``state`` plus these).
-        """
+        """Prepare a fresh state for stepping: neighbour list, correction matrices, dummy stresses,
+        artificial stress and a^0. Returns the primed state (``scratch``, a copy of ``state`` plus these)."""
         scratch.copy_from(state)
         self.neighbors.build(state.particle_x)
-        self._kinematics(state, scratch, self._build_params(0.0))
-        self._forces(state, scratch, 0.0, self._scratch_step)
+        plan = LaunchPlan(self.model.device)
+        self._plan_kinematics(plan, state, scratch, self._build_params(0.0))
+        self._plan_forces(plan, state, scratch, 0.0, self._scratch_step)
+        plan.run()
         return scratch
+
+    def _step_plan(self, s_in: State, s_out: State) -> LaunchPlan:
+        key = (id(s_in), id(s_out))
+        plan = self._plans.get(key)
+        if plan is None:
+            plan = LaunchPlan(self.model.device)
+            self._plan_kinematics(plan, s_in, s_out, self.params)
+            self._plan_forces(plan, s_in, s_out, 0.5 * self.dt, s_out.step)
+            self._plans[key] = plan
+            self._plan_states.extend((s_in, s_out))  # keep the arrays a plan refers to alive
+        return plan
 
     def step(self, s_in: State, s_out: State) -> None:
         """Advance ``s_in`` by one step into ``s_out`` (the caller swaps them)."""
@@ -172,41 +200,17 @@ class Solver:
         if graph is not None:
             wp.capture_launch(graph)
             return
-        self._step_launches(s_in, s_out)
-
-    def _step_launches(self, s_in: State, s_out: State) -> None:
-        self._kinematics(s_in, s_out, self.params)
-        self._forces(s_in, s_out, 0.5 * self.dt, s_out.step)
-
-    def _kinematics(self, s_in: State, s_out: State, params) -> None:
-        """Velocity gradient, density and positions at the new step, then the constitutive update."""
-        m, nb, dev = self.model, self.neighbors, self.model.device
-        wp.launch(
-            self._rates,
-            m.particle_count,
-            inputs=[
-                s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
-                m.particle_body, m.body_velocity, nb.count, nb.index, m.solid_count, m.strained_count,
-                params,
-            ],
-            outputs=[s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction],
-            device=dev,
-        )
-        wp.launch(
-            self._constitutive,
-            m.strained_count,
-            inputs=[s_in.particle_stress, self.grad_v, s_out.particle_rho, params, self._material_params],
-            outputs=[s_out.particle_stress, self.art_stress],
-            device=dev,
-        )
+        self._step_plan(s_in, s_out).run()
 
     def capture(self, s_a: State, s_b: State) -> bool:
         """On a CUDA device, record the steps a->b and b->a as CUDA graphs; returns whether it did."""
         if not wp.get_device(self.model.device).is_cuda:
             return False
         for s_in, s_out in ((s_a, s_b), (s_b, s_a)):
+            plan = self._step_plan(s_in, s_out)
+            plan.run()  # warm up: first-use allocations (e.g. the radix sort's scratch) happen outside
             with wp.ScopedCapture(device=self.model.device) as cap:
-                self._step_launches(s_in, s_out)
+                plan.run()
             self._graphs[(id(s_in), id(s_out))] = cap.graph
         return True
 

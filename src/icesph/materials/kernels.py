@@ -26,6 +26,7 @@ def constitutive_kernel(dim: int, F, material_device):
 
     @wp.kernel(module="unique")
     def constitutive(
+        tid_offset: int,
         sigma: wp.array(dtype=M),
         grad_v: wp.array(dtype=M),
         rho_new: wp.array(dtype=F),
@@ -35,7 +36,7 @@ def constitutive_kernel(dim: int, F, material_device):
         sigma_out: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
     ):
-        i = wp.tid()
+        i = wp.tid() + tid_offset
         s = update(sigma[i], grad_v[i], p.dt, mp)
         sigma_out[i] = s
         art_stress[i] = art(s, rho_new[i], p.stress_eps)

@@ -7,9 +7,13 @@ the start/end of each occupied slot is recorded. A particle's neighbours are the
 the step reads. Two cells that hash to the same slot are told apart by recomputing the candidate's cell
 coordinates, so a collision costs time, never a duplicate neighbour.
 
-All arrays are allocated once; :meth:`NeighborList.build` only launches kernels, so it can be recorded into
-a CUDA graph. If a particle has more neighbours than the capacity, ``overflow`` is set and the host reports
-it at the next check (the list is then incomplete, so the run stops).
+The list holds every pair closer than ``radius + skin`` (a Verlet skin). It is rebuilt only when some
+particle has moved more than ``skin / 2`` since the last build; the decision is taken on the device (a
+flag that the build kernels read), so :meth:`NeighborList.build` is a fixed sequence of launches with no
+host round trip, which can be replayed or recorded into a CUDA graph. Pair kernels skip listed pairs beyond
+``radius``. All arrays are allocated once. If a particle has more neighbours than the capacity,
+``overflow`` is set and the host reports it at the next check (the list is then incomplete, so the run
+stops).
 
 In 2D the positions are ``vec3`` with z = 0 and only the cells of the z = 0 layer are visited.
 """
@@ -43,25 +47,51 @@ def _kernels(dim: int, F):
         return int((hx ^ hy ^ hz) & mask)
 
     @wp.kernel(module="unique")
+    def reset_flag(
+        # outputs
+        rebuild: wp.array(dtype=wp.int32),
+    ):
+        rebuild[0] = 0
+
+    @wp.kernel(module="unique")
+    def check_moved(
+        x: wp.array(dtype=V),
+        x_ref: wp.array(dtype=V),
+        half_skin_sq: F,
+        # outputs
+        rebuild: wp.array(dtype=wp.int32),
+    ):
+        i = wp.tid()
+        d = x[i] - x_ref[i]
+        if not (wp.dot(d, d) <= half_skin_sq):
+            rebuild[0] = 1
+
+    @wp.kernel(module="unique")
     def bin_particles(
         x: wp.array(dtype=V),
         inv_cell: F,
         mask: wp.uint32,
+        rebuild: wp.array(dtype=wp.int32),
         # outputs
         keys: wp.array(dtype=wp.int32),
         values: wp.array(dtype=wp.int32),
     ):
         i = wp.tid()
+        if rebuild[0] == 0:
+            return
         keys[i] = hash_cell(cell_of(x[i], inv_cell), mask)
         values[i] = i
 
     @wp.kernel(module="unique")
     def clear_table(
+        rebuild: wp.array(dtype=wp.int32),
         # outputs
         cell_start: wp.array(dtype=wp.int32),
         cell_end: wp.array(dtype=wp.int32),
     ):
         s = wp.tid()
+        if rebuild[0] == 0:
+            return
         cell_start[s] = _EMPTY
         cell_end[s] = _EMPTY
 
@@ -69,11 +99,14 @@ def _kernels(dim: int, F):
     def find_cell_ranges(
         keys: wp.array(dtype=wp.int32),
         n: int,
+        rebuild: wp.array(dtype=wp.int32),
         # outputs
         cell_start: wp.array(dtype=wp.int32),
         cell_end: wp.array(dtype=wp.int32),
     ):
         k = wp.tid()
+        if rebuild[0] == 0:
+            return
         key = keys[k]
         if k == 0:
             cell_start[key] = 0
@@ -85,6 +118,7 @@ def _kernels(dim: int, F):
 
     @wp.kernel(module="unique")
     def collect_neighbors(
+        tid_offset: int,
         x: wp.array(dtype=V),
         sorted_index: wp.array(dtype=wp.int32),
         cell_start: wp.array(dtype=wp.int32),
@@ -93,13 +127,18 @@ def _kernels(dim: int, F):
         radius_sq: F,
         mask: wp.uint32,
         max_neighbors: int,
+        rebuild: wp.array(dtype=wp.int32),
         # outputs
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         overflow: wp.array(dtype=wp.int32),
+        x_ref: wp.array(dtype=V),
     ):
-        i = wp.tid()
+        i = wp.tid() + tid_offset
+        if rebuild[0] == 0:
+            return
         xi = x[i]
+        x_ref[i] = xi
         ci = cell_of(xi, inv_cell)
         count = int(0)
         zlo = int(0)
@@ -130,20 +169,21 @@ def _kernels(dim: int, F):
             count = max_neighbors
         nbr_count[i] = count
 
-    return bin_particles, clear_table, find_cell_ranges, collect_neighbors
+    return reset_flag, check_moved, bin_particles, clear_table, find_cell_ranges, collect_neighbors
 
 
 class NeighborList:
-    """Neighbours within ``radius`` of each of ``n`` particles, rebuilt by :meth:`build`.
+    """Neighbours within ``radius`` (+ ``skin``) of each of ``n`` particles, rebuilt by :meth:`build`.
 
     Attributes read by the pair kernels: ``count`` (n,) int32 and ``index`` (n, max_neighbors) int32.
     ``overflow`` holds 0, or 1 + the index of a particle whose list was cut short.
     """
 
-    def __init__(self, n: int, dim: int, F, radius: float, max_neighbors: int, device):
+    def __init__(self, n: int, dim: int, F, radius: float, max_neighbors: int, device, skin: float = 0.0):
         self.n = n
         self.dim = dim
         self.radius = radius
+        self.skin = skin
         self.max_neighbors = max_neighbors
         self.device = device
         self._F = F
@@ -151,8 +191,10 @@ class NeighborList:
         self.table_size = 1 << table_bits
         self._table_bits = table_bits
         self._mask = wp.uint32(self.table_size - 1)
-        self._inv_cell = F(1.0 / radius)
-        self._radius_sq = F(radius * radius)
+        reach = radius + skin
+        self._inv_cell = F(1.0 / reach)
+        self._reach_sq = F(reach * reach)
+        self._half_skin_sq = F((0.5 * skin) ** 2)
         self.keys = wp.zeros(2 * n, dtype=wp.int32, device=device)
         self.sorted_index = wp.zeros(2 * n, dtype=wp.int32, device=device)
         self.cell_start = wp.zeros(self.table_size, dtype=wp.int32, device=device)
@@ -160,21 +202,33 @@ class NeighborList:
         self.count = wp.zeros(n, dtype=wp.int32, device=device)
         self.index = wp.zeros((n, max_neighbors), dtype=wp.int32, device=device)
         self.overflow = wp.zeros(1, dtype=wp.int32, device=device)
+        self.rebuild = wp.zeros(1, dtype=wp.int32, device=device)
+        V = vec_type(F)
+        self.x_ref = wp.full(n, value=V(F(1.0e30), F(1.0e30), F(1.0e30)), dtype=V, device=device)
         self._k = _kernels(dim, F)
 
-    def build(self, x: wp.array) -> None:
-        """Rebuild from positions ``x`` (n,) vec3. Launches only; no allocation, no host copy."""
-        bin_particles, clear_table, find_cell_ranges, collect = self._k
-        n, dev = self.n, self.device
-        wp.launch(bin_particles, n, inputs=[x, self._inv_cell, self._mask], outputs=[self.keys, self.sorted_index], device=dev)
-        wp.utils.radix_sort_pairs(self.keys, self.sorted_index, n, end_bit=self._table_bits)
-        wp.launch(clear_table, self.table_size, outputs=[self.cell_start, self.cell_end], device=dev)
-        wp.launch(find_cell_ranges, n, inputs=[self.keys, n], outputs=[self.cell_start, self.cell_end], device=dev)
-        wp.launch(
-            collect,
-            n,
-            inputs=[x, self.sorted_index, self.cell_start, self.cell_end, self._inv_cell, self._radius_sq,
-                    self._mask, self.max_neighbors],
-            outputs=[self.count, self.index, self.overflow],
-            device=dev,
+    def add_to_plan(self, plan, x: wp.array) -> None:
+        """Append the launches of a rebuild from positions ``x`` to a :class:`LaunchPlan`."""
+        reset, moved, bin_particles, clear_table, find_cell_ranges, collect = self._k
+        n = self.n
+        plan.add(reset, 1, [], [self.rebuild])
+        plan.add(moved, n, [x, self.x_ref, self._half_skin_sq], [self.rebuild])
+        plan.add(bin_particles, n, [x, self._inv_cell, self._mask, self.rebuild], [self.keys, self.sorted_index])
+        plan.add_call(lambda: wp.utils.radix_sort_pairs(self.keys, self.sorted_index, n, end_bit=self._table_bits))
+        plan.add(clear_table, self.table_size, [self.rebuild], [self.cell_start, self.cell_end])
+        plan.add(find_cell_ranges, n, [self.keys, n, self.rebuild], [self.cell_start, self.cell_end])
+        plan.add(
+            collect, n,
+            [x, self.sorted_index, self.cell_start, self.cell_end, self._inv_cell, self._reach_sq, self._mask,
+             self.max_neighbors, self.rebuild],
+            [self.count, self.index, self.overflow, self.x_ref],
+            offset=0,
         )
+
+    def build(self, x: wp.array) -> None:
+        """Rebuild (if needed) from positions ``x`` (n,) vec3, outside any plan."""
+        from ..integration.launcher import LaunchPlan
+
+        plan = LaunchPlan(self.device)
+        self.add_to_plan(plan, x)
+        plan.run()

@@ -40,6 +40,7 @@ def momentum_kernel(F, kernel_correction: bool):
 
     @wp.kernel(module="unique")
     def momentum(
+        tid_offset: int,
         x: wp.array(dtype=V),
         v: wp.array(dtype=V),
         a: wp.array(dtype=V),
@@ -62,7 +63,7 @@ def momentum_kernel(F, kernel_correction: bool):
         step_out: wp.array(dtype=wp.int32),
         unstable: wp.array(dtype=wp.int32),
     ):
-        i = wp.tid()
+        i = wp.tid() + tid_offset
         if i == 0:
             step_out[0] = step_in[0] + 1
         half_dt = F(0.5) * p.dt
@@ -78,6 +79,8 @@ def momentum_kernel(F, kernel_correction: bool):
             j = nbr_index[i, k]
             xij = xi - x[j]
             r = wp.length(xij)
+            if r * r >= p.support_sq:
+                continue
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
             rhoj = rho[j]

@@ -51,6 +51,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
 
     @wp.kernel(module="unique")
     def rates(
+        tid_offset: int,
         x: wp.array(dtype=V),
         v: wp.array(dtype=V),
         a: wp.array(dtype=V),
@@ -70,7 +71,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         grad_v: wp.array(dtype=M),
         correction: wp.array(dtype=M),
     ):
-        i = wp.tid()
+        i = wp.tid() + tid_offset
         half_dt = F(0.5) * p.dt
         vi = V()
         if i >= solid_count:
@@ -91,14 +92,16 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         bmat = M()
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
+            xij = xi - x[j]
+            r = wp.length(xij)
+            if r * r >= p.support_sq:
+                continue
             vj = V()
             is_solid = j < solid_count
             if is_solid:
                 vj = v[j] + half_dt * a[j]
             else:
                 vj = body_velocity[body[j]]
-            xij = xi - x[j]
-            r = wp.length(xij)
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
             vol = mass[j] / rho[j]

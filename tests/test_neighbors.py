@@ -1,0 +1,39 @@
+"""Hashed cell list against an O(N^2) brute force, in 2D and 3D, with negative coordinates and clumps."""
+
+import numpy as np
+import pytest
+import warp as wp
+
+from icesph.neighbors import NeighborList
+from icesph.types import vec_type
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_matches_brute_force(dim, device):
+    rng = np.random.default_rng(7 + dim)
+    n = 1500 if dim == 2 else 2500
+    x = np.zeros((n, 3))
+    x[:, :dim] = rng.uniform(-1.0, 1.0, size=(n, dim))
+    x[: n // 10, :dim] = rng.normal(0.3, 0.02, size=(n // 10, dim))  # a clump: many per cell
+    radius = 0.11
+    F = wp.float64
+    nl = NeighborList(n, dim, F, radius, 256, device)
+    nl.build(wp.array(x, dtype=vec_type(F), device=device))
+    count = nl.count.numpy()
+    index = nl.index.numpy()
+    assert nl.overflow.numpy()[0] == 0
+    d2 = np.sum((x[:, None, :] - x[None, :, :]) ** 2, axis=-1)
+    for i in range(n):
+        expected = set(np.nonzero((d2[i] < radius * radius) & (np.arange(n) != i))[0].tolist())
+        got = index[i, : count[i]].tolist()
+        assert len(got) == len(set(got)), f"duplicate neighbour for particle {i}"
+        assert set(got) == expected, f"particle {i}"
+
+
+def test_overflow_is_reported(device):
+    n = 50
+    x = np.zeros((n, 3))
+    x[:, 0] = np.linspace(0, 1e-3, n)
+    nl = NeighborList(n, 2, wp.float64, 0.1, 8, device)
+    nl.build(wp.array(x, dtype=vec_type(wp.float64), device=device))
+    assert nl.overflow.numpy()[0] > 0

@@ -1,0 +1,102 @@
+"""SPH operators through the solver's kernels: SFDI exactness, artificial stress, dummy interpolation."""
+
+import numpy as np
+import pytest
+import warp as wp
+
+from icesph.builder import ModelBuilder, lattice_box
+from icesph.integration import Solver, SolverOptions
+from icesph.materials import LinearElastic
+from icesph.sph.artificial_stress import artificial_stress_func
+from icesph.state import Body
+from icesph.types import mat_type
+
+MAT = LinearElastic(density=1000.0, youngs_modulus=1e7, poisson_ratio=0.3)
+
+
+def _cloud(dim, device, jitter=0.2, gradient="sfdi", bodies=False, correction=True):
+    dx = 0.01
+    b = ModelBuilder(dim=dim, spacing=dx, h_over_dx=1.3, material=MAT)
+    hi = [0.1, 0.1, 0.1 if dim == 3 else 0.0]
+    x = lattice_box([0, 0, 0], hi, dx, dim)
+    rng = np.random.default_rng(3)
+    x[:, :dim] += rng.uniform(-jitter, jitter, size=(len(x), dim)) * dx
+    b.add_solid(x)
+    if bodies:
+        b.add_body(Body(name="wall"), lattice_box([0, -0.04, 0], [0.1, 0.0, hi[2]], dx, dim))
+    model, v0 = b.finalize(device=device)
+    solver = Solver(model, SolverOptions(velocity_gradient=gradient, kernel_correction=correction), dt=1e-6)
+    return model, solver, x
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("gradient,correction", [("sfdi", False), ("sph", True)])
+def test_gradient_is_exact_for_linear_velocity(dim, gradient, correction, device):
+    # SFDI (paper Eq. 8, generalised) and the corrected SPH gradient fit a linear velocity field exactly on
+    # any non-degenerate cloud, free surfaces included; plain SPH does not at the surface (checked, to show
+    # that the test can fail).
+    model, solver, x = _cloud(dim, device, gradient=gradient, correction=correction)
+    a = np.array([[0.3, -1.2, 0.4], [0.7, 0.1, -0.5], [0.2, 0.9, -0.3]])
+    if dim == 2:
+        a[2, :] = 0.0
+        a[:, 2] = 0.0
+    v = x @ a.T
+    s0 = model.state(v)
+    s1 = solver.prime(s0, model.state())
+    g = solver.grad_v.numpy()[: model.solid_count]
+    assert np.max(np.abs(g - a)) < 1e-9
+    model2, solver2, _ = _cloud(dim, device, gradient="sph", correction=False)
+    solver2.prime(model2.state(v), model2.state())
+    assert np.max(np.abs(solver2.grad_v.numpy()[: model2.solid_count] - a)) > 0.1
+
+
+ART2 = artificial_stress_func(2, wp.float64)
+ART3 = artificial_stress_func(3, wp.float64)
+
+
+@wp.kernel
+def _art(sigma: wp.array(dtype=mat_type(wp.float64)), out: wp.array(dtype=mat_type(wp.float64))):
+    i = wp.tid()
+    out[i] = ART2(sigma[i], wp.float64(2.0), wp.float64(0.3))
+
+
+@wp.kernel
+def _art3(sigma: wp.array(dtype=mat_type(wp.float64)), out: wp.array(dtype=mat_type(wp.float64))):
+    i = wp.tid()
+    out[i] = ART3(sigma[i], wp.float64(2.0), wp.float64(0.3))
+
+
+def test_artificial_stress_from_principal_stresses(device):
+    # R = Q diag(-eps s_a / rho^2 for s_a > 0) Q^T (Gray et al. 2001): compare with numpy's eigh,
+    # for the 2D closed form and the 3D eigen-solver path.
+    rng = np.random.default_rng(1)
+    sig = rng.normal(size=(50, 3, 3))
+    sig = sig + np.transpose(sig, (0, 2, 1))
+    sig2 = sig.copy()
+    sig2[:, 2, :2] = 0.0
+    sig2[:, :2, 2] = 0.0
+    for kernel, s in ((_art, sig2), (_art3, sig)):
+        a = wp.array(s, dtype=mat_type(wp.float64), device=device)
+        out = wp.zeros(len(s), dtype=mat_type(wp.float64), device=device)
+        wp.launch(kernel, len(s), inputs=[a], outputs=[out], device=device)
+        d, q = np.linalg.eigh(s)
+        expected = np.einsum("nik,nk,njk->nij", q, np.where(d > 0, -0.3 * d / 4.0, 0.0), q)
+        assert np.max(np.abs(out.numpy() - expected)) < 1e-6
+
+
+def test_dummy_stress_interpolates_the_solid(device):
+    # Eq. 9 is a Shepard average: a uniform solid stress is reproduced exactly on every dummy that has a
+    # solid neighbour; dummies out of reach of the solid carry zero.
+    model, solver, x = _cloud(2, device, jitter=0.0, bodies=True)
+    s0 = model.state()
+    sig = np.array([[1.0, 0.2, 0.0], [0.2, -3.0, 0.0], [0.0, 0.0, 0.5]]) * 1e5
+    arr = s0.particle_stress.numpy()
+    arr[: model.solid_count] = sig
+    s0.particle_stress.assign(arr)
+    s1 = solver.prime(s0, model.state())
+    out = s1.particle_stress.numpy()[model.strained_count:]
+    xd = model.host["x0"][model.strained_count:]
+    reach = xd[:, 1] > x[:, 1].min() - 2 * model.smoothing_length + 1e-9
+    assert reach.any() and (~reach).any()
+    assert np.max(np.abs(out[reach] - sig)) < 1e-9 * 1e5
+    assert np.all(out[~reach] == 0.0)

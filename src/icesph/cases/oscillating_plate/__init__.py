@@ -39,8 +39,8 @@ class Setup(Strict):
     velocity_fraction: float = Field(gt=0, lt=1, description="V_f, tip speed over c0 [-]")
 
 
-#: the quick variant of the test suite: one period at half the resolution
-QUICK = ["numerics.spacing=0.004", "time.end_time=0.3", "time.snapshot_interval=0.1"]
+#: the quick variant of the test suite: a period and a bit at half the resolution
+QUICK = ["numerics.spacing=0.004", "time.end_time=0.4", "time.snapshot_interval=0.1"]
 
 
 def theory_omega(cfg) -> float:

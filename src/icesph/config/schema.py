@@ -54,7 +54,7 @@ class Time(Strict):
 
 
 class Physics(Strict):
-    gravity: tuple[float, float, float] = Field((0.0, 0.0, 0.0), description="gravity [m/s^2]")
+    gravity: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3, description="gravity [m/s^2], (x, y, z)")
 
 
 @functools.cache

@@ -38,8 +38,6 @@ def plate_runs(tmp_path_factory):
     return out
 
 
-@pytest.mark.xfail(strict=True, reason="the bending period does not converge with dx at fixed h/dx: about 18% "
-                   "long at both 5 and 10 particles through the thickness (docs/validation.md)")
 def test_plate_period_converges_as_spacing_halves(plate_runs):
     # Thin-plate theory (plane strain): T = 2 pi / omega, omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)).
     # Halving dx must bring the period closer to theory.
@@ -50,7 +48,7 @@ def test_plate_period_converges_as_spacing_halves(plate_runs):
     assert errors[0.002] < errors[0.004], errors
 
 
-@pytest.mark.xfail(strict=True, reason="measured period at dx = 0.002 m is about 18% above thin-plate theory "
+@pytest.mark.xfail(strict=True, reason="measured period at dx = 0.002 m is 18% above thin-plate theory "
                    "(the issue asks for 3%): see docs/validation.md")
 def test_plate_period_within_3_percent_at_shipped_resolution(plate_runs):
     cfg, res = plate_runs[0.002]
@@ -69,6 +67,9 @@ def test_plate_outputs_are_complete_and_readable(plate_runs):
     header = open(out / "timeseries.csv").readline().strip().split(",")
     assert header[:5] == ["time", "step", "dt", "kinetic_energy", "strain_energy"] and "tip_y" in header
     assert np.all(np.diff(ts["step"]) > 0) and ts["time"][-1] >= cfg.time.end_time - s["dt"]
+    # one row per output interval, none missing or repeated
+    every = round(cfg.time.output_interval / s["dt"])
+    assert np.all(np.diff(ts["step"])[:-1] == every) and len(ts["step"]) == s["steps"] // every + 1 + (s["steps"] % every > 0)
     # the initial state: tip_y = 0 and all energy kinetic (the plate starts unstrained)
     assert ts["tip_y"][0] == 0.0 and ts["strain_energy"][0] == 0.0 and ts["kinetic_energy"][0] > 0
     # XDMF lists only complete snapshot files, and each reference resolves to a dataset of the right shape
@@ -122,7 +123,7 @@ def test_cantilever_converges(cantilever_runs):
     assert e[0.04] < e[0.05], e
 
 
-@pytest.mark.xfail(strict=True, reason="quick cantilever (5 particles through the thickness) is about 25% off in "
+@pytest.mark.xfail(strict=True, reason="quick cantilever (5 particles through the thickness) is far off in "
                    "L2; the full-resolution figure is in docs/validation.md")
 def test_cantilever_within_3_percent(cantilever_runs):
     cfg, res = cantilever_runs[0.04]

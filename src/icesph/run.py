@@ -49,7 +49,7 @@ def solver_options(cfg) -> SolverOptions:
         cfl=n.cfl, visc_alpha=n.viscosity_alpha, visc_beta=n.viscosity_beta,
         stress_eps=n.artificial_stress_epsilon, stress_n=n.artificial_stress_exponent, xsph_eps=n.xsph_epsilon,
         velocity_gradient=n.velocity_gradient, gravity=tuple(cfg.physics.gravity),
-        kernel_correction=n.kernel_correction,
+        kernel_correction=n.kernel_correction, neighbor_skin=n.neighbor_skin,
     )
 
 
@@ -189,7 +189,8 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
         with _progress(total, progress) as bar:
             task = bar.add_task("run", total=total, t=0.0, rate=0.0)
             while sim.step_count < total:
-                n = min(check_every - sim.step_count % check_every, total - sim.step_count)
+                k = sim.step_count
+                n = min(check_every - k % check_every, out_every - k % out_every, total - k)
                 sim.advance(n)
                 code = sim.solver.check()
                 if code:

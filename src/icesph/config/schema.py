@@ -35,7 +35,9 @@ class Numerics(Strict):
     h_over_dx: float = Field(1.3, ge=0.8, le=3.0, description="smoothing length over spacing [-]")
     cfl: float = Field(0.3, gt=0, le=1.0, description="Courant number on the P-wave speed [-]")
     precision: Literal["float64", "float32"] = "float64"
-    velocity_gradient: Literal["sfdi", "sph"] = Field("sfdi", description="SFDI (paper Eq. 8) or plain SPH")
+    velocity_gradient: Literal["sfdi", "sph"] = Field(
+        "sph", description="SPH gradient (kernel-corrected when kernel_correction) or SFDI (paper Eq. 8)"
+    )
     kernel_correction: bool = Field(
         True, description="first-order kernel-gradient correction of Eq. 6 (false: the paper's plain Eq. 6)"
     )
@@ -44,6 +46,7 @@ class Numerics(Strict):
     artificial_stress_epsilon: float = Field(0.3, ge=0, le=1.0, description="artificial stress epsilon [-]")
     artificial_stress_exponent: int = Field(4, ge=1, le=12, description="artificial stress exponent n [-]")
     xsph_epsilon: float = Field(0.1, ge=0, le=1.0, description="XSPH epsilon-bar [-], paper Eq. 7")
+    neighbor_skin: float = Field(0.2, ge=0, le=1.0, description="Verlet skin of the neighbour list, fraction of h [-]")
 
 
 class Time(Strict):

@@ -47,7 +47,9 @@ class SolverOptions:
 
     cfl: Courant number on the P-wave speed [-]; visc_alpha, visc_beta: Monaghan artificial viscosity [-];
     stress_eps, stress_n: artificial stress epsilon and exponent n (paper: 0.3, 4); xsph_eps: XSPH
-    epsilon-bar (paper: 0.1); velocity_gradient: "sfdi" (paper Eq. 8) or "sph"; gravity [m/s^2];
+    epsilon-bar (paper: 0.1); velocity_gradient: "sph" (the SPH gradient, kernel-corrected when
+    kernel_correction is on: with the corrected Eq. 6 it forms the variationally consistent pair) or "sfdi"
+    (paper Eq. 8); gravity [m/s^2];
     max_neighbors: capacity of each particle's neighbour list (None: from h/dx and the dimension);
     kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix;
     neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step).
@@ -59,7 +61,7 @@ class SolverOptions:
     stress_eps: float = 0.3
     stress_n: int = 4
     xsph_eps: float = 0.1
-    velocity_gradient: str = "sfdi"
+    velocity_gradient: str = "sph"
     gravity: tuple[float, float, float] = (0.0, 0.0, 0.0)
     max_neighbors: int | None = None
     kernel_correction: bool = True

@@ -78,9 +78,10 @@ def momentum_kernel(F, kernel_correction: bool):
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
             xij = xi - x[j]
-            r = wp.length(xij)
-            if r * r >= p.support_sq:
+            r2 = wp.dot(xij, xij)
+            if r2 >= p.support_sq:
                 continue
+            r = wp.sqrt(r2)
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
             rhoj = rho[j]

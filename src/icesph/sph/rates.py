@@ -93,9 +93,10 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
             xij = xi - x[j]
-            r = wp.length(xij)
-            if r * r >= p.support_sq:
+            r2 = wp.dot(xij, xij)
+            if r2 >= p.support_sq:
                 continue
+            r = wp.sqrt(r2)
             vj = V()
             is_solid = j < solid_count
             if is_solid:
@@ -107,7 +108,8 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
             vol = mass[j] / rho[j]
             vji = vj - vi
             drho += vol * wp.dot(-vji, gradw)
-            bmat += vol * wp.outer(-xij, gradw)
+            if wp.static(kernel_correction):
+                bmat += vol * wp.outer(-xij, gradw)
             if is_solid:
                 xsph += vol * w * vji
             if wp.static(use_sfdi):
@@ -127,12 +129,12 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
                 g = lhs * wp.inverse(nmat)
             else:
                 g = M()
-        if wp.static(dim == 2):
-            bmat[2, 2] = F(1.0)
-        cinv = wp.identity(n=3, dtype=F)
-        if wp.determinant(bmat) > F(0.01):
-            cinv = wp.inverse(bmat)
         if wp.static(kernel_correction):
+            if wp.static(dim == 2):
+                bmat[2, 2] = F(1.0)
+            cinv = wp.identity(n=3, dtype=F)
+            if wp.determinant(bmat) > F(0.01):
+                cinv = wp.inverse(bmat)
             correction[i] = wp.transpose(cinv)
             if wp.static(not use_sfdi):
                 g = g * cinv

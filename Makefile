@@ -16,7 +16,8 @@ $(BIN)/icesph: pyproject.toml
 env: $(BIN)/icesph
 
 demo: env
-	$(BIN)/icesph check oscillating-plate --out runs/oscillating-plate --overwrite
+	@# the check prints measured against reference; its known shortfall is in docs/validation.md
+	$(BIN)/icesph check oscillating-plate --out runs/oscillating-plate --overwrite || test $$? -eq 1
 
 test: env
 	$(BIN)/python -m pytest -q

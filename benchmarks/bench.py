@@ -27,6 +27,7 @@ from icesph import __version__
 from icesph._warp import init, resolve_device
 from icesph.builder import ModelBuilder, lattice_box
 from icesph.integration import Solver, SolverOptions, stable_time_step
+from icesph.integration.launcher import cpu_threads
 from icesph.materials import LinearElastic
 
 
@@ -104,7 +105,7 @@ def main():
         print(rows[-1], flush=True)
     meta = {"icesph_version": __version__, "warp_version": wp.config.version, "device": device,
             "device_name": wp.get_device(device).name, "machine": platform.processor() or platform.machine(),
-            "cpu_threads_for_launches": __import__("icesph.integration.launcher", fromlist=["x"]).cpu_threads()}
+            "cpu_threads_for_launches": cpu_threads()}
     stem = Path(args.out) if args.out else Path(__file__).parent / "results" / device.replace(":", "")
     stem.parent.mkdir(parents=True, exist_ok=True)
     Path(f"{stem}.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=2) + "\n")

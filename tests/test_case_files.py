@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from icesph.cases.registry import CASES
+from icesph.cases.registry import CASES, case_path
 from icesph.cli import main
 from icesph.config import load_case
 from icesph.errors import CaseError
@@ -42,7 +42,7 @@ def test_bad_input_names_key_value_and_expectation(overrides, key, expected):
 
 
 def test_missing_key(tmp_path):
-    text = (CASES and open(__import__("icesph.cases.registry", fromlist=["x"]).case_path("cantilever")).read())
+    text = case_path("cantilever").read_text()
     bad = tmp_path / "c.toml"
     bad.write_text(text.replace("tip_load = -1000.0", ""))
     with pytest.raises(CaseError, match=r"setup.tip_load: required key is missing"):

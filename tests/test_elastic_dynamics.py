@@ -31,8 +31,8 @@ def _bar(dx, device, options, amplitude=0.5):
     return model, solver, dt, tip, x
 
 
-def _run(model, solver, dt, steps, every, sample):
-    s, o = solver.prime(model.state(_run.v0), model.state()), model.state()
+def _run(model, solver, v0, dt, steps, every, sample):
+    s, o = solver.prime(model.state(v0), model.state()), model.state()
     out = [sample(s, 0.0)]
     for k in range(1, steps + 1):
         solver.step(s, o)
@@ -52,10 +52,9 @@ def test_axial_vibration_period(device):
     model, solver, dt, tip, x = _bar(dx, device, SolverOptions(stress_eps=0.0))
     vel = np.zeros((model.particle_count, 3))
     vel[: model.solid_count, 0] = 0.5 * np.sin(np.pi * x[:, 0] / (2 * L))
-    _run.v0 = vel
     expected = 4 * L / math.sqrt(MAT.youngs_modulus / (MAT.density * (1 - MAT.poisson_ratio**2)))
     steps = int(2.2 * expected / dt)
-    rows = _run(model, solver, dt, steps, 2, lambda s, t: (t, s.particle_x.numpy()[tip, 0] - x[tip, 0]))
+    rows = _run(model, solver, vel, dt, steps, 2, lambda s, t: (t, s.particle_x.numpy()[tip, 0] - x[tip, 0]))
     t, u = np.array(rows).T
     period = oscillation_period(t, u)
     assert abs(period - expected) / expected < 0.015, (period, expected)
@@ -72,11 +71,10 @@ def test_energy_is_conserved_without_dissipation(device):
     model, solver, dt, tip, x = _bar(dx, device, opts)
     vel = np.zeros((model.particle_count, 3))
     vel[: model.solid_count, 0] = 0.05 * np.sin(np.pi * x[:, 0] / (2 * L))
-    _run.v0 = vel
     diag = Diagnostics(model, [])
     period = 0.0164
     steps = int(5 * period / dt)
-    rows = _run(model, solver, dt, steps, 10, lambda s, t: diag.sample(s))
+    rows = _run(model, solver, vel, dt, steps, 10, lambda s, t: diag.sample(s))
     total = np.array([r["kinetic_energy"] + r["strain_energy"] for r in rows])
     strain = np.array([r["strain_energy"] for r in rows])
     assert strain.max() > 0.9 * total[0]  # the energy really goes back and forth

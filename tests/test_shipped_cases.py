@@ -1,5 +1,6 @@
 """Every shipped case runs in its quick form and is checked against its physical reference."""
 
+import json
 import math
 import xml.etree.ElementTree as ET
 
@@ -137,7 +138,7 @@ def test_unstable_run_stops_with_where_and_when(tmp_path):
         run_case(cfg, tmp_path / "bad", progress=False, log=lambda *a: None)
     msg = str(e.value)
     assert "unstable at step" in msg and "t = " in msg and "particle" in msg and "x = (" in msg
-    summary = __import__("json").load(open(tmp_path / "bad" / "summary.json"))
+    summary = json.loads((tmp_path / "bad" / "summary.json").read_text())
     assert summary["status"] == "unstable"
     ts = read_timeseries(tmp_path / "bad" / "timeseries.csv")
     assert len(ts["time"]) >= 1

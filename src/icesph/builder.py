@@ -128,6 +128,6 @@ class ModelBuilder:
             particle_load=wp.array(load.astype(dt), dtype=V, device=device),
             body_velocity=wp.array(body_v.astype(dt), dtype=V, device=device),
             load_window=self.load_window,
-            host={"x0": x0, "mass": mass, "body": body},
+            host={"x0": x0, "body": body},
         )
         return model, velocity

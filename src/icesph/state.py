@@ -130,7 +130,3 @@ class State:
 
     def to_numpy(self) -> dict[str, np.ndarray]:
         return {name: getattr(self, name).numpy() for name in self.FIELDS}
-
-    def assign(self, arrays: dict[str, np.ndarray]) -> None:
-        for name in self.FIELDS:
-            getattr(self, name).assign(arrays[name])

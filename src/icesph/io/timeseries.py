@@ -28,9 +28,6 @@ class TimeSeriesWriter:
         self._file.write(line + "\n")
         self._file.flush()
 
-    def sync(self) -> None:
-        os.fsync(self._file.fileno())
-
     def close(self) -> None:
         if not self._file.closed:
             self._file.flush()

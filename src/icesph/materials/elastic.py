@@ -13,11 +13,10 @@ gradient taken at the half step (see :mod:`icesph.integration`). Plane strain in
 import functools
 import math
 from dataclasses import dataclass
-from ..types import DeviceFunctions
 
 import warp as wp
 
-from ..types import mat_type
+from ..types import DeviceFunctions, mat_type
 from .objective import objective_helpers
 
 __all__ = ["LinearElastic", "elastic_device"]
@@ -67,16 +66,6 @@ class LinearElastic:
         p.shear_modulus = F(self.shear_modulus)
         p.bulk_modulus = F(self.bulk_modulus)
         return p
-
-    def strain_energy_density(self, stress):
-        """w = s:s / (4G) + tr(sigma)^2 / (18K) [J/m^3] for stresses of shape (..., 3, 3) (numpy)."""
-        import numpy as np
-
-        tr = np.trace(stress, axis1=-2, axis2=-1)
-        dev = stress - tr[..., None, None] / 3.0 * np.eye(3)
-        return np.einsum("...ij,...ij->...", dev, dev) / (4.0 * self.shear_modulus) + tr**2 / (
-            18.0 * self.bulk_modulus
-        )
 
 
 @functools.cache

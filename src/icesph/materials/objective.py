@@ -8,11 +8,10 @@ A rigid rotation (:math:`D = 0`) then rotates the stress with the body: :math:`\
 """
 
 import functools
-from ..types import DeviceFunctions
 
 import warp as wp
 
-from ..types import mat_type
+from ..types import DeviceFunctions, mat_type
 
 __all__ = ["objective_helpers"]
 

@@ -15,9 +15,10 @@ functions are the same for 2D and 3D. The support radius is :math:`2h`.
 
 import functools
 import math
-from ..types import DeviceFunctions
 
 import warp as wp
+
+from ..types import DeviceFunctions
 
 __all__ = ["kernel_normalisation", "kernel_value", "cubic_spline"]
 

@@ -20,7 +20,7 @@ def _integrate(sigma: wp.array(dtype=M), grad_v: wp.array(dtype=M), dt: F, steps
     i = wp.tid()
     s = sigma[i]
     for _ in range(steps):
-        s = DEV.update(s, grad_v[i], dt, p)
+        s, e = DEV.update(s, F(0.0), grad_v[i], dt, p)
     sigma[i] = s
 
 

@@ -108,8 +108,12 @@ class ModelBuilder:
             load[idx] += force / mass[idx].sum()
         velocity = np.zeros((n, 3))
         velocity[:ns] = np.concatenate(self._solid_v)
-        body_v = np.array([b.velocity for b in self.bodies] or [[0.0, 0.0, 0.0]], dtype=float)
+        body_v = np.array([b.velocity_at(0.0) for b in self.bodies] or [[0.0, 0.0, 0.0]], dtype=float)
         velocity[ns:] = body_v[body[ns:]]
+        tables = [b.table() for b in self.bodies] or [(np.zeros(1), np.zeros((1, 3)))]
+        motion_start = np.cumsum([0] + [len(t) for t, _ in tables]).astype(np.int32)
+        motion_t = np.concatenate([t for t, _ in tables])
+        motion_v = np.concatenate([v for _, v in tables])
         model = Model(
             dim=self.dim,
             precision=precision,
@@ -127,6 +131,9 @@ class ModelBuilder:
             particle_body=wp.array(body, dtype=wp.int32, device=device),
             particle_load=wp.array(load.astype(dt), dtype=V, device=device),
             body_velocity=wp.array(body_v.astype(dt), dtype=V, device=device),
+            body_motion_start=wp.array(motion_start, dtype=wp.int32, device=device),
+            body_motion_time=wp.array(motion_t.astype(dt), dtype=F, device=device),
+            body_motion_velocity=wp.array(motion_v.astype(dt), dtype=V, device=device),
             load_window=self.load_window,
             host={"x0": x0, "body": body},
         )

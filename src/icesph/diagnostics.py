@@ -13,7 +13,6 @@ import numpy as np
 import warp as wp
 
 from .cases.common import Probe
-from .materials.elastic import elastic_device
 from .sph.kernel_function import kernel_value
 from .state import Model, State
 from .types import mat_type, numpy_dtype, vec_type
@@ -22,9 +21,8 @@ __all__ = ["Diagnostics"]
 
 
 @functools.cache
-def _kernels(F):
+def _kernels(F, mat):
     V, M = vec_type(F), mat_type(F)
-    mat = elastic_device(F)
 
     @wp.kernel(module="unique")
     def energies(
@@ -66,13 +64,21 @@ def _kernels(F):
 
 
 class Diagnostics:
-    """Energies and probes of ``model``; :meth:`sample` returns them as a dict of floats."""
+    """Energies, probes and body loads of ``model``; :meth:`sample` returns them as a dict of floats.
 
-    def __init__(self, model: Model, probes: list[Probe]):
+    With ``body_impulse`` (the solver's per-body-particle impulse, :mod:`icesph.bodies.forces`), each body
+    ``b`` adds ``b_fx, b_fy`` (``b_fz`` in 3D): the mean ice force on it since the previous sample [N] (per
+    metre in 2D; zero at the first sample), and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m].
+    """
+
+    def __init__(self, model: Model, probes: list[Probe], body_impulse: wp.array | None = None):
         self.model = model
         self.probes = probes
+        self.body_impulse = body_impulse
+        self._last_time = 0.0
+        self._body_of = model.host["body"][model.solid_count:]
         F, dev = model.scalar, model.device
-        self._energies, self._probe_kernel = _kernels(F)
+        self._energies, self._probe_kernel = _kernels(F, model.material.device(F))
         self._mat_params = model.material.device_params(F)
         self._energy_out = wp.zeros(2, dtype=wp.float64, device=dev)
         x0 = model.host["x0"][: model.solid_count]
@@ -93,7 +99,15 @@ class Diagnostics:
         self._component = wp.array(np.array([p.component for p in probes], dtype=np.int32), dtype=wp.int32, device=dev)
         self._probe_out = wp.zeros(max(1, len(probes)), dtype=wp.float64, device=dev)
 
-    def sample(self, state: State) -> dict[str, float]:
+    def columns(self) -> list[str]:
+        axes = "xyz"[: self.model.dim]
+        names = ["kinetic_energy", "strain_energy"] + [p.name for p in self.probes]
+        if self.body_impulse is not None:
+            for b in self.model.bodies:
+                names += [f"{b.name}_f{a}" for a in axes] + [f"{b.name}_u{a}" for a in axes]
+        return names
+
+    def sample(self, state: State, time: float = 0.0) -> dict[str, float]:
         m = self.model
         self._energy_out.zero_()
         wp.launch(
@@ -115,4 +129,18 @@ class Diagnostics:
             values = self._probe_out.numpy()
             for k, probe in enumerate(self.probes):
                 out[probe.name] = float(values[k])
+        if self.body_impulse is not None and m.bodies:
+            dim = m.dim
+            per_body = np.zeros((len(m.bodies), 3))
+            np.add.at(per_body, self._body_of, self.body_impulse.numpy()[: len(self._body_of)].astype(np.float64))
+            elapsed = time - self._last_time
+            force = per_body / elapsed if elapsed > 0 else np.zeros_like(per_body)
+            self.body_impulse.zero_()
+            self._last_time = time
+            for b, body in enumerate(m.bodies):
+                u = body.displacement_at(time)
+                for a in range(dim):
+                    out[f"{body.name}_f{'xyz'[a]}"] = float(force[b, a])
+                for a in range(dim):
+                    out[f"{body.name}_u{'xyz'[a]}"] = float(u[a])
         return out

@@ -23,13 +23,14 @@ from .builder import ModelBuilder
 from .cases.registry import case_module
 from .config.loader import resolved_toml
 from .diagnostics import Diagnostics
-from .errors import InstabilityError, OutputError
+from .bodies import add_bodies
+from .errors import CaseError, InstabilityError, OutputError
 from .integration import Solver, SolverOptions, stable_time_step
 from .io.atomic import atomic_write_json, atomic_write_text
 from .io.plots import plot_run
 from .io.snapshots import SnapshotWriter
 from .io.timeseries import TimeSeriesWriter, read_timeseries
-from .materials import LinearElastic
+from .materials import material_from_config
 
 __all__ = ["Simulation", "RunResult", "run_case", "prepare_output_dir"]
 
@@ -60,13 +61,16 @@ class Simulation:
         init()
         self.cfg = cfg
         self.device = resolve_device(device)
-        m = cfg.material
-        material = LinearElastic(density=m.density, youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio)
+        material = material_from_config(cfg.material)
         builder = ModelBuilder(
             dim=cfg.case.dimension, spacing=cfg.numerics.spacing, h_over_dx=cfg.numerics.h_over_dx, material=material
         )
         self.case = case_module(cfg.setup.kind)
         self.build = self.case.build(cfg, builder)
+        add_bodies(builder, cfg.bodies)
+        names = [b.name for b in builder.bodies]
+        if len(set(names)) != len(names):
+            raise CaseError(f"bodies: the names {names!r} clash with the case's own bodies; choose others")
         self.model, velocity = builder.finalize(device=self.device, precision=cfg.numerics.precision)
         self.options = solver_options(cfg)
         self.dt = stable_time_step(self.model, self.options.cfl, float(np.abs(velocity).max(initial=0.0)))
@@ -74,7 +78,7 @@ class Simulation:
         first = self.model.state(velocity)
         self.state = self.solver.prime(first, self.model.state())
         self.spare = first
-        self.diagnostics = Diagnostics(self.model, self.build.probes)
+        self.diagnostics = Diagnostics(self.model, self.build.probes, self.solver.body_impulse)
         self.step_count = 0
 
     @property
@@ -86,6 +90,13 @@ class Simulation:
             self.solver.step(self.state, self.spare)
             self.state, self.spare = self.spare, self.state
         self.step_count += steps
+
+    def material_fields(self, arrays: dict) -> dict:
+        """Per-particle material state for snapshots beyond stress and plastic strain (the cohesion)."""
+        mat = self.model.material
+        if hasattr(mat, "cohesion_at"):
+            return {"cohesion": mat.cohesion_at(arrays["particle_eps_p"]).astype(np.float64)}
+        return {}
 
     def instability_message(self, code: int) -> str:
         x = self.state.particle_x.numpy()
@@ -168,15 +179,16 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
         "solid_particles": model.solid_count, "dt": dt, "steps": 0, "end_time": t_cfg.end_time,
     }
     atomic_write_json(out_dir / "summary.json", summary)
-    columns = ["time", "step", "dt", "kinetic_energy", "strain_energy"] + [p.name for p in sim.build.probes]
+    columns = ["time", "step", "dt"] + sim.diagnostics.columns()
     ts = TimeSeriesWriter(out_dir / "timeseries.csv", columns)
     snaps = SnapshotWriter(out_dir, model.host["x0"], model.host["body"])
 
     def record(snapshot: bool):
-        row = {"time": sim.time, "step": sim.step_count, "dt": dt, **sim.diagnostics.sample(sim.state)}
+        row = {"time": sim.time, "step": sim.step_count, "dt": dt, **sim.diagnostics.sample(sim.state, sim.time)}
         ts.write(row)
         if snapshot:
-            snaps.write(sim.step_count, sim.time, sim.state.to_numpy())
+            arrays = sim.state.to_numpy()
+            snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))
 
     if progress is None:
         progress = sys.stderr.isatty()
@@ -195,7 +207,8 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
                 code = sim.solver.check()
                 if code:
                     status = "unstable"
-                    snaps.write(sim.step_count, sim.time, sim.state.to_numpy())
+                    arrays = sim.state.to_numpy()
+                    snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))
                     raise InstabilityError(
                         sim.instability_message(code)
                         + f" Everything up to here is kept in {out_dir}; the last snapshot holds the bad state."

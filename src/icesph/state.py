@@ -24,7 +24,9 @@ class Body:
     """A wall or rigid body made of dummy particles.
 
     name: used in output columns; velocity: prescribed translation velocity [m/s], shape (3,)
-    (zero for a clamp or a fixed wall); kind: how its particles act on the solid:
+    (zero for a clamp or a fixed wall); motion: optional velocity history instead, rows
+    ``(t, vx, vy, vz)`` [s, m/s] with increasing t, interpolated linearly and held before the first and after
+    the last row (:mod:`icesph.bodies.motion`); kind: how its particles act on the solid:
 
     * ``"dummy"``: dummy particles whose stress is interpolated from the solid (paper Eq. 9), with free
       slip. For walls, bearings, slopes and hulls: a body the ice presses on and slides along.
@@ -36,11 +38,34 @@ class Body:
 
     name: str
     velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    motion: tuple[tuple[float, float, float, float], ...] = ()
     kind: str = "dummy"
 
     def __post_init__(self):
         if self.kind not in ("dummy", "clamp"):
             raise ValueError(f"body {self.name!r}: kind must be 'dummy' or 'clamp', got {self.kind!r}")
+        if self.motion:
+            t = np.array([row[0] for row in self.motion], dtype=float)
+            if any(len(row) != 4 for row in self.motion) or np.any(np.diff(t) <= 0):
+                raise ValueError(f"body {self.name!r}: motion rows must be (t, vx, vy, vz) with increasing t")
+
+    def table(self) -> tuple[np.ndarray, np.ndarray]:
+        """The velocity history as (times (k,), velocities (k, 3))."""
+        if self.motion:
+            m = np.asarray(self.motion, dtype=float)
+            return m[:, 0], m[:, 1:4]
+        return np.zeros(1), np.asarray(self.velocity, dtype=float).reshape(1, 3)
+
+    def velocity_at(self, t: float) -> np.ndarray:
+        times, vel = self.table()
+        return np.array([np.interp(t, times, vel[:, d]) for d in range(3)])
+
+    def displacement_at(self, t: float) -> np.ndarray:
+        """The body's displacement from t = 0 [m] (integral of the velocity history)."""
+        times, vel = self.table()
+        grid = np.union1d(np.concatenate([[0.0], times[(times > 0) & (times < t)]]), [t])
+        v = np.stack([np.interp(grid, times, vel[:, d]) for d in range(3)], axis=1)
+        return np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(grid)[:, None], axis=0)
 
 
 @dataclass(kw_only=True)
@@ -51,7 +76,8 @@ class Model:
     smoothing_length: h [m]; particle_mass [kg] (per metre in 2D), shape (n,); particle_x0: reference
     positions [m], (n, 3); particle_rho0: reference density [kg/m^3], (n,); particle_body: -1 for the
     deformable solid, else the body index, (n,); particle_load: external load as an acceleration [m/s^2]
-    acting while ``load_window`` holds, (n, 3); body_velocity: prescribed body velocities [m/s], (bodies, 3).
+    acting while ``load_window`` holds, (n, 3); body_velocity: the bodies' velocities in the current step [m/s],
+    (bodies, 3), set from their velocity histories ``body_motion_*`` (rows ``start[b]:start[b+1]``).
     """
 
     dim: int
@@ -70,6 +96,9 @@ class Model:
     particle_body: wp.array
     particle_load: wp.array
     body_velocity: wp.array
+    body_motion_start: wp.array
+    body_motion_time: wp.array
+    body_motion_velocity: wp.array
     load_window: tuple[float, float] = (0.0, 0.0)
     host: dict = field(default_factory=dict)
 
@@ -99,7 +128,8 @@ class State:
 
     particle_x: positions [m], (n, 3); particle_v: velocities [m/s], (n, 3); particle_a: accelerations of
     the last force evaluation [m/s^2], (n, 3); particle_rho: density [kg/m^3], (n,); particle_stress:
-    Cauchy stress, tension positive [Pa], (n, 3, 3); step: the step counter, (1,) int32 on the device
+    Cauchy stress, tension positive [Pa], (n, 3, 3); particle_eps_p: accumulated plastic strain [-], (n,)
+    (zero for an elastic material and for dummy particles); step: the step counter, (1,) int32 on the device
     (time = step * dt).
     """
 
@@ -108,9 +138,10 @@ class State:
     particle_a: wp.array
     particle_rho: wp.array
     particle_stress: wp.array
+    particle_eps_p: wp.array
     step: wp.array
 
-    FIELDS = ("particle_x", "particle_v", "particle_a", "particle_rho", "particle_stress", "step")
+    FIELDS = ("particle_x", "particle_v", "particle_a", "particle_rho", "particle_stress", "particle_eps_p", "step")
 
     @classmethod
     def allocate(cls, n: int, F, device) -> State:
@@ -121,6 +152,7 @@ class State:
             particle_a=wp.zeros(n, dtype=V, device=device),
             particle_rho=wp.zeros(n, dtype=F, device=device),
             particle_stress=wp.zeros(n, dtype=M, device=device),
+            particle_eps_p=wp.zeros(n, dtype=F, device=device),
             step=wp.zeros(1, dtype=wp.int32, device=device),
         )
 

@@ -67,19 +67,31 @@ def apply_overrides(table: dict, overrides: list[str]) -> dict:
     return out
 
 
-def _format_error(err: dict, setup_kind: str | None) -> str:
-    loc = [str(p) for p in err["loc"] if not (setup_kind and p == setup_kind and err["loc"][0] == "setup")]
+def _tags() -> set[str]:
+    """The values of every discriminator (setup kinds, material models, shape types): pydantic puts the
+    chosen one into an error's location, where the user never wrote it."""
+    from ..cases.registry import CASES
+    from .schema import MATERIAL_MODELS
+
+    return {*CASES, *MATERIAL_MODELS, "box", "disc", "polygon"}
+
+
+def _format_error(err: dict) -> str:
+    raw = list(err["loc"])
+    tags = _tags()
+    loc = [str(p) for k, p in enumerate(raw) if not (k > 0 and isinstance(p, str) and p in tags)]
     key = ".".join(loc) or "(case)"
     kind, msg, value = err["type"], err["msg"], err.get("input")
     if kind == "missing":
         return f"{key}: required key is missing"
     if kind == "extra_forbidden":
         return f"{key} = {value!r}: unknown key"
-    if kind == "union_tag_invalid" or kind == "union_tag_not_found":
-        from ..cases.registry import CASES
-
-        got = value.get("kind") if isinstance(value, dict) else value
-        return f"{key}.kind = {got!r}: expected one of {', '.join(repr(c) for c in CASES)}"
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        ctx = err.get("ctx", {})
+        tag = str(ctx.get("discriminator", "kind")).strip("'\"")
+        if kind == "union_tag_not_found":
+            return f"{key}.{tag}: required key is missing"
+        return f"{key}.{tag} = {ctx.get('tag')!r}: expected one of {ctx.get('expected_tags')}"
     if kind == "value_error":
         msg = msg.removeprefix("Value error, ")
         return msg if "=" in msg else f"{key}: {msg}"
@@ -95,9 +107,7 @@ def parse_case(table: dict, label: str = "case"):
     try:
         return case_config_model().model_validate(table)
     except ValidationError as e:
-        setup = table.get("setup")
-        kind = setup.get("kind") if isinstance(setup, dict) else None
-        lines = [_format_error(err, kind if isinstance(kind, str) else None) for err in e.errors()]
+        lines = [_format_error(err) for err in e.errors()]
         raise CaseError(f"{label}: " + ("\n  ".join([""] + lines) if len(lines) > 1 else lines[0])) from None
 
 

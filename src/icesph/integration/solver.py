@@ -26,8 +26,9 @@ from dataclasses import dataclass
 
 import warp as wp
 
+from ..bodies.forces import body_impulse_kernel
+from ..bodies.motion import body_motion_kernel
 from ..boundaries.dummy import dummy_stress_kernel
-from ..materials.elastic import elastic_device
 from ..materials.kernels import constitutive_kernel
 from ..neighbors import NeighborList
 from ..sph.kernel_function import kernel_normalisation, kernel_value
@@ -93,7 +94,7 @@ class Solver:
         n = model.particle_count
         h = model.smoothing_length
         mat = model.material
-        self._material_device = elastic_device(F)
+        self._material_device = mat.device(F)
         self._material_params = mat.device_params(F)
 
         self.params = self._build_params(dt)
@@ -112,6 +113,10 @@ class Solver:
         self._constitutive = constitutive_kernel(model.dim, F, self._material_device)
         self._dummy = dummy_stress_kernel(model.dim, F)
         self._momentum = momentum_kernel(F, options.kernel_correction)
+        self._body_motion = body_motion_kernel(F)
+        self._body_impulse = body_impulse_kernel(F, options.kernel_correction)
+        #: impulse of the ice on each body particle since the last reset [N s] (per metre in 2D)
+        self.body_impulse = wp.zeros(max(1, n - model.solid_count), dtype=vec_type(F), device=dev)
         self._graphs: dict = {}
         self._plans: dict = {}
         self._plan_states: list = []
@@ -142,6 +147,11 @@ class Solver:
         """Velocity gradient, density and positions at the new step, then the constitutive update."""
         m, nb = self.model, self.neighbors
         plan.add(
+            self._body_motion, len(m.bodies),
+            [s_in.step, params.dt, m.body_motion_start, m.body_motion_time, m.body_motion_velocity],
+            [m.body_velocity],
+        )
+        plan.add(
             self._rates, m.particle_count,
             [s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
              m.particle_body, m.body_velocity, nb.count, nb.index, m.solid_count, m.strained_count, params],
@@ -150,12 +160,14 @@ class Solver:
         )
         plan.add(
             self._constitutive, m.strained_count,
-            [s_in.particle_stress, self.grad_v, s_out.particle_rho, params, self._material_params],
-            [s_out.particle_stress, self.art_stress],
+            [s_in.particle_stress, s_in.particle_eps_p, self.grad_v, s_out.particle_rho, params,
+             self._material_params],
+            [s_out.particle_stress, s_out.particle_eps_p, self.art_stress],
             offset=0,
         )
 
-    def _plan_forces(self, plan: LaunchPlan, s_in: State, s_out: State, kick: float, step_out: wp.array) -> None:
+    def _plan_forces(self, plan: LaunchPlan, s_in: State, s_out: State, kick: float, step_out: wp.array,
+                     params) -> None:
         """Neighbours, dummy stresses and accelerations at ``s_out``'s positions and stresses."""
         m, nb = self.model, self.neighbors
         nb.add_to_plan(plan, s_out.particle_x)
@@ -173,6 +185,13 @@ class Solver:
             [s_out.particle_v, s_out.particle_a, step_out, self.unstable],
             offset=0,
         )
+        plan.add(
+            self._body_impulse, m.particle_count - m.solid_count,
+            [s_out.particle_x, s_out.particle_rho, s_out.particle_stress, self.art_stress, self.correction,
+             m.particle_mass, nb.count, nb.index, m.solid_count, params],
+            [self.body_impulse],
+            offset=m.solid_count,
+        )
 
     def prime(self, state: State, scratch: State) -> State:
         """Prepare a fresh state for stepping: neighbour list, correction matrices, dummy stresses,
@@ -180,8 +199,9 @@ class Solver:
         scratch.copy_from(state)
         self.neighbors.build(state.particle_x)
         plan = LaunchPlan(self.model.device)
-        self._plan_kinematics(plan, state, scratch, self._build_params(0.0))
-        self._plan_forces(plan, state, scratch, 0.0, self._scratch_step)
+        still = self._build_params(0.0)
+        self._plan_kinematics(plan, state, scratch, still)
+        self._plan_forces(plan, state, scratch, 0.0, self._scratch_step, still)
         plan.run()
         return scratch
 
@@ -191,7 +211,7 @@ class Solver:
         if plan is None:
             plan = LaunchPlan(self.model.device)
             self._plan_kinematics(plan, s_in, s_out, self.params)
-            self._plan_forces(plan, s_in, s_out, 0.5 * self.dt, s_out.step)
+            self._plan_forces(plan, s_in, s_out, 0.5 * self.dt, s_out.step, self.params)
             self._plans[key] = plan
             self._plan_states.extend((s_in, s_out))  # keep the arrays a plan refers to alive
         return plan

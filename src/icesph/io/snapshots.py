@@ -6,7 +6,8 @@ complete files.
 Datasets (n particles): ``position`` (n, 3) [m], ``velocity`` (n, 3) [m/s], ``displacement`` (n, 3) [m],
 ``density`` (n,) [kg/m^3], ``stress`` (n, 9) Cauchy stress, tension positive, row-major [Pa],
 ``von_mises`` (n,) [Pa], ``pressure`` (n,) = -tr(sigma)/3 [Pa], ``body`` (n,) -1 for the solid else the
-body index; plus any material state arrays.
+body index, ``plastic_strain`` (n,) the accumulated plastic strain [-]; plus any material state arrays the
+run adds (``cohesion`` [Pa] for Drucker-Prager ice).
 """
 
 from __future__ import annotations
@@ -51,6 +52,8 @@ class SnapshotWriter:
             "pressure": -np.trace(stress, axis1=1, axis2=2) / 3.0,
             "body": self.body.astype(np.int32),
         }
+        if "particle_eps_p" in state:
+            fields["plastic_strain"] = state["particle_eps_p"].astype(np.float64)
         fields.update(extra or {})
         tmp = temporary_path(path)
         try:

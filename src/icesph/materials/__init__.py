@@ -1,8 +1,25 @@
 """Constitutive laws as small device functions plus host-side parameter objects.
 
 Sign convention everywhere: tension positive, ``sigma = -p I + s`` with ``p = -tr(sigma)/3``.
+
+A material object (host side) has ``device(F)``, the bundle of its device functions, and
+``device_params(F)``, its parameter struct. The bundle's ``update(sigma, eps_p, grad_v, dt, params)``
+returns the new ``(sigma, eps_p)`` (eps_p: accumulated plastic strain, zero for elastic laws) and its
+``energy_density(sigma, params)`` the stored elastic energy per volume.
 """
 
-from .elastic import LinearElastic
+from .drucker_prager import DruckerPrager
+from .elastic import IsotropicElastic, LinearElastic
 
-__all__ = ["LinearElastic"]
+__all__ = ["DruckerPrager", "IsotropicElastic", "LinearElastic", "material_from_config"]
+
+
+def material_from_config(m):
+    """The material object of a validated ``[material]`` table (:mod:`icesph.config.schema`)."""
+    if m.model == "elastic":
+        return LinearElastic(density=m.density, youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio)
+    return DruckerPrager(
+        density=m.density, youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio, cohesion=m.cohesion,
+        friction_angle_deg=m.friction_angle_deg, dilatancy_angle_deg=m.dilatancy_angle_deg,
+        softening_modulus=m.softening_modulus, residual_cohesion=m.residual_cohesion, matching=m.yield_matching,
+    )

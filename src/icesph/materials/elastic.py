@@ -19,24 +19,25 @@ import warp as wp
 from ..types import DeviceFunctions, mat_type
 from .objective import objective_helpers
 
-__all__ = ["LinearElastic", "elastic_device"]
+__all__ = ["IsotropicElastic", "LinearElastic", "elastic_device"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class LinearElastic:
-    """Isotropic linear elastic solid.
+class IsotropicElastic:
+    """The isotropic elastic part every solid material shares.
 
-    density: reference density rho0 [kg/m^3]; youngs_modulus: E [Pa]; poisson_ratio: nu [-], in (-1, 0.5).
+    youngs_modulus: E [Pa]; poisson_ratio: nu [-], in (-1, 0.5); density: reference density rho0 [kg/m^3]
+    (default: sea ice, 917).
     """
 
-    density: float
     youngs_modulus: float
     poisson_ratio: float
+    density: float = 917.0
 
     def __post_init__(self):
-        if not self.density > 0:
+        if not (math.isfinite(self.density) and self.density > 0):
             raise ValueError(f"density must be > 0 kg/m^3, got {self.density}")
-        if not self.youngs_modulus > 0:
+        if not (math.isfinite(self.youngs_modulus) and self.youngs_modulus > 0):
             raise ValueError(f"youngs_modulus must be > 0 Pa, got {self.youngs_modulus}")
         if not -1.0 < self.poisson_ratio < 0.5:
             raise ValueError(f"poisson_ratio must be in (-1, 0.5), got {self.poisson_ratio}")
@@ -61,6 +62,14 @@ class LinearElastic:
         """c_p = sqrt((K + 4G/3) / rho0) [m/s], the fastest elastic wave: it sets the time step."""
         return math.sqrt((self.bulk_modulus + 4.0 * self.shear_modulus / 3.0) / self.density)
 
+
+@dataclass(frozen=True, kw_only=True)
+class LinearElastic(IsotropicElastic):
+    """Isotropic linear (hypo)elastic solid; see the module."""
+
+    def device(self, F) -> DeviceFunctions:
+        return elastic_device(F)
+
     def device_params(self, F):
         p = elastic_device(F).Params()
         p.shear_modulus = F(self.shear_modulus)
@@ -79,12 +88,12 @@ def elastic_device(F):
         bulk_modulus: F
 
     @wp.func
-    def update(sigma: M, grad_v: M, dt: F, p: Params) -> M:
+    def update(sigma: M, eps_p: F, grad_v: M, dt: F, p: Params):
         d = obj.sym(grad_v)
         tr = wp.trace(d)
         eye = wp.identity(n=3, dtype=F)
         rate = F(2.0) * p.shear_modulus * (d - tr / F(3.0) * eye) + p.bulk_modulus * tr * eye
-        return sigma + dt * (rate + obj.jaumann_spin_term(sigma, grad_v))
+        return sigma + dt * (rate + obj.jaumann_spin_term(sigma, grad_v)), eps_p
 
     @wp.func
     def energy_density(sigma: M, p: Params) -> F:

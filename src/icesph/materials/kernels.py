@@ -1,6 +1,6 @@
 """The per-particle constitutive update: one kernel that calls a material's device function.
 
-The material is a small pure function ``update(sigma, grad_v, dt, params) -> sigma``; this launcher owns
+The material is a small pure function ``update(sigma, eps_p, grad_v, dt, params) -> (sigma, eps_p)``; this launcher owns
 the array indexing, so laws never see a neighbour loop. It also forms the artificial stress of each solid
 particle from its new stress, which the momentum pass needs.
 """
@@ -28,17 +28,20 @@ def constitutive_kernel(dim: int, F, material_device):
     def constitutive(
         tid_offset: int,
         sigma: wp.array(dtype=M),
+        eps_p: wp.array(dtype=F),
         grad_v: wp.array(dtype=M),
         rho_new: wp.array(dtype=F),
         p: P,
         mp: Params,
         # outputs
         sigma_out: wp.array(dtype=M),
+        eps_p_out: wp.array(dtype=F),
         art_stress: wp.array(dtype=M),
     ):
         i = wp.tid() + tid_offset
-        s = update(sigma[i], grad_v[i], p.dt, mp)
+        s, e = update(sigma[i], eps_p[i], grad_v[i], p.dt, mp)
         sigma_out[i] = s
+        eps_p_out[i] = e
         art_stress[i] = art(s, rho_new[i], p.stress_eps)
 
     return constitutive

@@ -79,6 +79,8 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
             x_out[i] = x[i] + p.dt * vb
             v_out[i] = vb
             if i >= strained_count:
+                if wp.static(kernel_correction):
+                    correction[i] = wp.identity(n=3, dtype=F)  # dummies: their stress enters uncorrected
                 return
             vi = vb
         else:

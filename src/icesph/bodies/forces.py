@@ -1,0 +1,80 @@
+r"""The ice force on each body (paper Eq. 10), as the exact reaction to what the body does to the ice.
+
+For a body particle :math:`d` and its ice neighbours :math:`j` the momentum pass gives the ice particle
+:math:`m_j m_d (S_j + S_d + f_{jd}^n (R_j + R_d)) \nabla_j W_{jd}` with :math:`S = \sigma B / \rho^2`
+(:mod:`icesph.sph.momentum`). The body receives the opposite,
+
+.. math::  F_b = \sum_{d \in b} m_d \sum_{j \in \text{ice}} m_j \left(S_d + S_j + f_{dj}^n (R_d + R_j)\right)\nabla_d W_{dj},
+
+which is Eq. 10 when the kernel correction and the artificial stress are off, and keeps the momentum of ice
+plus bodies in balance when they are on. Each step adds :math:`\Delta t\,F_d` to a per-particle impulse
+(each particle owns its entry: no atomics, safe to split over threads); the output step sums it per body
+and divides by the time since the last output, so ``<body>_fx`` is the mean force over the output
+interval, not one noisy instant.
+"""
+
+import functools
+
+import warp as wp
+
+from ..sph.kernel_function import cubic_spline
+from ..sph.params import sph_params_type
+from ..types import mat_type, vec_type
+
+__all__ = ["body_impulse_kernel"]
+
+
+@functools.cache
+def body_impulse_kernel(F, kernel_correction: bool):
+    V, M = vec_type(F), mat_type(F)
+    P = sph_params_type(F)
+    kern = cubic_spline(F)
+
+    @wp.kernel(module="unique")
+    def body_impulse(
+        tid_offset: int,
+        x: wp.array(dtype=V),
+        rho: wp.array(dtype=F),
+        sigma: wp.array(dtype=M),
+        art_stress: wp.array(dtype=M),
+        correction: wp.array(dtype=M),
+        mass: wp.array(dtype=F),
+        nbr_count: wp.array(dtype=wp.int32),
+        nbr_index: wp.array2d(dtype=wp.int32),
+        solid_count: int,
+        p: P,
+        # outputs
+        impulse: wp.array(dtype=V),
+    ):
+        i = wp.tid() + tid_offset
+        xi = x[i]
+        rhoi = rho[i]
+        si = sigma[i] / (rhoi * rhoi)
+        if wp.static(kernel_correction):
+            si = si * correction[i]
+        ri = art_stress[i]
+        acc = V()
+        for k in range(nbr_count[i]):
+            j = nbr_index[i, k]
+            if j >= solid_count:
+                continue
+            xij = xi - x[j]
+            r2 = wp.dot(xij, xij)
+            if r2 >= p.support_sq:
+                continue
+            r = wp.sqrt(r2)
+            w = kern.w(r, p.inv_h, p.kernel_norm)
+            gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
+            f = w * p.inv_w_dx
+            fn = F(1.0)
+            for _ in range(p.stress_n):
+                fn = fn * f
+            rhoj = rho[j]
+            sj = sigma[j] / (rhoj * rhoj)
+            if wp.static(kernel_correction):
+                sj = sj * correction[j]
+            t = si + sj + fn * (ri + art_stress[j])
+            acc += mass[j] * (t * gradw)
+        impulse[i - solid_count] = impulse[i - solid_count] + (p.dt * mass[i]) * acc
+
+    return body_impulse

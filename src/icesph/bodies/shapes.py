@@ -1,0 +1,106 @@
+"""Body shapes and their dummy particles.
+
+A shape is filled with particles on the global lattice ``(k + 1/2) dx`` in every direction (the lattice
+the ice is laid out on when its box starts at a multiple of dx), keeping only the points inside the shape
+whose depth below its surface is less than ``layers * dx``: a shell as thick as the kernel support needs
+(3 layers for h = 1.3 dx, support 2.6 dx), however large the body. In 2D the shapes live in the xy plane;
+in 3D a disc is a cylinder along z and a polygon a prism along z, both over ``z_range``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Box", "Disc", "Polygon", "shape_particles"]
+
+
+@dataclass(frozen=True)
+class Box:
+    """Axis-aligned box from ``lo`` to ``hi`` [m], (3,) each (z ignored in 2D)."""
+
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def bounds(self, dim):
+        return np.asarray(self.lo, float)[:dim], np.asarray(self.hi, float)[:dim]
+
+    def depth(self, x: np.ndarray, dim: int) -> np.ndarray:
+        lo, hi = self.bounds(dim)
+        return np.min(np.minimum(x[:, :dim] - lo, hi - x[:, :dim]), axis=1)
+
+
+@dataclass(frozen=True)
+class Disc:
+    """Disc of ``radius`` [m] about ``center`` [m] (3,); in 3D a cylinder along z over ``z_range`` [m]."""
+
+    center: tuple[float, float, float]
+    radius: float
+    z_range: tuple[float, float] = (0.0, 0.0)
+
+    def bounds(self, dim):
+        c = np.asarray(self.center, float)
+        lo = np.array([c[0] - self.radius, c[1] - self.radius, self.z_range[0]])
+        hi = np.array([c[0] + self.radius, c[1] + self.radius, self.z_range[1]])
+        return lo[:dim], hi[:dim]
+
+    def depth(self, x: np.ndarray, dim: int) -> np.ndarray:
+        c = np.asarray(self.center, float)
+        d = self.radius - np.hypot(x[:, 0] - c[0], x[:, 1] - c[1])
+        if dim == 3:
+            d = np.minimum(d, np.minimum(x[:, 2] - self.z_range[0], self.z_range[1] - x[:, 2]))
+        return d
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """Simple polygon in the xy plane with ``vertices`` [m] ((k, 2), either orientation); in 3D a prism
+    along z over ``z_range`` [m]."""
+
+    vertices: tuple[tuple[float, float], ...]
+    z_range: tuple[float, float] = (0.0, 0.0)
+
+    def bounds(self, dim):
+        v = np.asarray(self.vertices, float)
+        lo = np.array([*v.min(axis=0), self.z_range[0]])
+        hi = np.array([*v.max(axis=0), self.z_range[1]])
+        return lo[:dim], hi[:dim]
+
+    def depth(self, x: np.ndarray, dim: int) -> np.ndarray:
+        v = np.asarray(self.vertices, float)
+        p = x[:, :2]
+        a, b = v, np.roll(v, -1, axis=0)
+        # distance to every edge
+        ab = b - a
+        t = np.clip(np.einsum("nkd,kd->nk", p[:, None, :] - a[None], ab) / np.einsum("kd,kd->k", ab, ab), 0.0, 1.0)
+        closest = a[None] + t[..., None] * ab[None]
+        dist = np.min(np.linalg.norm(p[:, None, :] - closest, axis=2), axis=1)
+        # even-odd rule for inside
+        inside = np.zeros(len(p), dtype=bool)
+        for (x1, y1), (x2, y2) in zip(a, b):
+            crosses = (y1 > p[:, 1]) != (y2 > p[:, 1])
+            with np.errstate(divide="ignore", invalid="ignore"):
+                xc = x1 + (p[:, 1] - y1) * (x2 - x1) / (y2 - y1)
+            inside ^= crosses & (p[:, 0] < xc)
+        d = np.where(inside, dist, -dist)
+        if dim == 3:
+            d = np.minimum(d, np.minimum(x[:, 2] - self.z_range[0], self.z_range[1] - x[:, 2]))
+        return d
+
+
+def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
+    """Lattice points (k, 3) inside ``shape`` with depth below its surface < ``layers * spacing``."""
+    lo, hi = shape.bounds(dim)
+    axes = []
+    for d in range(dim):
+        k0 = int(np.floor(lo[d] / spacing - 0.5)) - 1
+        k1 = int(np.ceil(hi[d] / spacing - 0.5)) + 1
+        axes.append((np.arange(k0, k1 + 1) + 0.5) * spacing)
+    if dim == 2:
+        axes.append(np.zeros(1))
+    grid = np.meshgrid(*axes, indexing="ij")
+    x = np.stack([g.ravel() for g in grid], axis=1)
+    depth = shape.depth(x, dim)
+    keep = (depth > 0.0) & (depth < layers * spacing)
+    return x[keep]

@@ -1,0 +1,94 @@
+"""Rigid bodies: shapes, prescribed motion, and the ice force on a body (Eq. 10) against a closed form."""
+
+import math
+
+import numpy as np
+import pytest
+
+from icesph.bodies import Box, Disc, Polygon, shape_particles
+from icesph.builder import ModelBuilder, lattice_box
+from icesph.diagnostics import Diagnostics
+from icesph.integration import Solver, SolverOptions, stable_time_step
+from icesph.materials import LinearElastic
+from icesph.state import Body
+
+
+@pytest.mark.parametrize(
+    "shape,area",
+    [
+        (Box((0.0, 0.0, 0.0), (0.3, 0.2, 0.0)), 0.3 * 0.2),
+        (Disc((0.05, -0.02, 0.0), 0.1), math.pi * 0.1**2),
+        (Polygon(((0.0, 0.0), (0.4, 0.0), (0.0, 0.3))), 0.5 * 0.4 * 0.3),
+    ],
+)
+def test_shapes_fill_their_area_and_keep_a_shell(shape, area):
+    # Filled (many layers), the lattice count times dx^2 is the area to within the boundary cells
+    # (perimeter * dx / 2 at most); a 3-layer shell holds no point deeper than 3 dx.
+    dx = 0.005
+    full = shape_particles(shape, dx, 2, layers=1000)
+    assert abs(len(full) * dx * dx - area) / area < 0.05
+    shell = shape_particles(shape, dx, 2, layers=3)
+    assert 0 < len(shell) < len(full)
+    assert np.all(shape.depth(shell, 2) < 3 * dx) and np.all(shape.depth(full, 2) > 0)
+
+
+def test_motion_history_moves_the_body_exactly():
+    # A body following v(t) = ramp to -V over t_r then hold: its particles must sit at x0 + u(t) with
+    # u = -V (t - t_r / 2) after the ramp (the mid-step velocity integrates a linear ramp exactly).
+    mat = LinearElastic(density=1000.0, youngs_modulus=1e7, poisson_ratio=0.3)
+    b = ModelBuilder(dim=2, spacing=0.01, h_over_dx=1.3, material=mat)
+    b.add_solid(lattice_box([0, 0, 0], [0.1, 0.1, 0], 0.01, 2))
+    V, ramp = 0.5, 0.002
+    body = Body(name="press", motion=((0.0, 0.0, 0.0, 0.0), (ramp, 0.0, -V, 0.0)))
+    b.add_body(body, shape_particles(Box((0, 0.2, 0), (0.1, 0.23, 0)), 0.01, 2, 3))
+    model, v0 = b.finalize(device="cpu")
+    dt = 1.0e-4
+    solver = Solver(model, SolverOptions(), dt)
+    s, o = solver.prime(model.state(v0), model.state()), model.state()
+    for _ in range(50):
+        solver.step(s, o)
+        s, o = o, s
+    t = 50 * dt
+    moved = s.particle_x.numpy()[model.solid_count:] - model.host["x0"][model.solid_count:]
+    np.testing.assert_allclose(moved[:, 1], -V * (t - ramp / 2), rtol=1e-10)
+    assert body.displacement_at(t)[1] == pytest.approx(-V * (t - ramp / 2), rel=1e-12)
+
+
+def test_compressed_block_loads_the_plates_by_the_plane_strain_modulus(device):
+    # An elastic block (0.1 m x 0.1 m, plane strain) between a fixed floor and a press moving down slowly,
+    # free slip at both: uniaxial stress in the plane, so F / W = E' eps with E' = E / (1 - nu^2).
+    # The slope of the press force against its displacement over the quasi-static part is within 2% of
+    # E' W / H (measured 0.5%; a plane-stress modulus is 10% off, stuck (no-slip) plates 22% stiffer, an
+    # uncorrected or missing dummy stress far more), and the floor carries the same force back (action and
+    # reaction within 1%; the block's own inertia is negligible at this rate).
+    E, nu, W, H, dx = 1.0e7, 0.3, 0.1, 0.1, 0.005
+    mat = LinearElastic(density=1000.0, youngs_modulus=E, poisson_ratio=nu)
+    b = ModelBuilder(dim=2, spacing=dx, h_over_dx=1.3, material=mat)
+    b.add_solid(lattice_box([0, 0, 0], [W, H, 0], dx, 2))
+    b.add_body(Body(name="floor"), shape_particles(Box((-0.02, -3 * dx, 0), (W + 0.02, 0, 0)), dx, 2, 3))
+    V, ramp = 0.02, 0.01
+    press = Body(name="press", motion=((0.0, 0.0, 0.0, 0.0), (ramp, 0.0, -V, 0.0)))
+    b.add_body(press, shape_particles(Box((-0.02, H, 0), (W + 0.02, H + 3 * dx, 0)), dx, 2, 3))
+    model, v0 = b.finalize(device=device)
+    opts = SolverOptions()
+    dt = stable_time_step(model, opts.cfl)
+    solver = Solver(model, opts, dt)
+    diag = Diagnostics(model, [], solver.body_impulse)
+    assert diag.columns()[-8:] == ["floor_fx", "floor_fy", "floor_ux", "floor_uy",
+                                   "press_fx", "press_fy", "press_ux", "press_uy"]
+    s, o = solver.prime(model.state(v0), model.state()), model.state()
+    every = int(0.001 / dt)
+    rows = []
+    for k in range(1, int(0.056 / dt) + 1):
+        solver.step(s, o)
+        s, o = o, s
+        if k % every == 0:
+            r = diag.sample(s, k * dt)
+            rows.append((k * dt, r["press_fy"], r["floor_fy"], r["press_uy"]))
+    assert solver.check() == 0
+    t, f_press, f_floor, u = np.array(rows).T
+    late = t > 0.03
+    slope = np.polyfit(-u[late], f_press[late], 1)[0]
+    expected = E / (1 - nu**2) * W / H
+    assert abs(slope - expected) / expected < 0.02, (slope, expected)
+    np.testing.assert_allclose(f_floor[late], -f_press[late], rtol=0.01)

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from icesph.bodies import Box, Disc, Polygon, shape_particles
+from icesph.bodies import Box, Disc, Polygon, shape_normals, shape_particles
 from icesph.builder import ModelBuilder, lattice_box
 from icesph.diagnostics import Diagnostics
 from icesph.integration import Solver, SolverOptions, stable_time_step
@@ -54,21 +54,22 @@ def test_motion_history_moves_the_body_exactly():
     assert body.displacement_at(t)[1] == pytest.approx(-V * (t - ramp / 2), rel=1e-12)
 
 
-def test_compressed_block_loads_the_plates_by_the_plane_strain_modulus(device):
-    # An elastic block (0.1 m x 0.1 m, plane strain) between a fixed floor and a press moving down slowly,
-    # free slip at both: uniaxial stress in the plane, so F / W = E' eps with E' = E / (1 - nu^2).
-    # The slope of the press force against its displacement over the quasi-static part is within 2% of
-    # E' W / H (measured 0.5%; a plane-stress modulus is 10% off, stuck (no-slip) plates 22% stiffer, an
-    # uncorrected or missing dummy stress far more), and the floor carries the same force back (action and
-    # reaction within 1%; the block's own inertia is negligible at this rate).
-    E, nu, W, H, dx = 1.0e7, 0.3, 0.1, 0.1, 0.005
+def _compress_block(device, dx, contact="frictionless"):
+    """Press an elastic block (0.1 m x 0.1 m, plane strain) between a fixed floor and a press moving down;
+    returns (slope of press force against press displacement over the quasi-static part [N/m per m],
+    E' W / H, press and floor forces over that part)."""
+    E, nu, W, H = 1.0e7, 0.3, 0.1, 0.1
     mat = LinearElastic(density=1000.0, youngs_modulus=E, poisson_ratio=nu)
     b = ModelBuilder(dim=2, spacing=dx, h_over_dx=1.3, material=mat)
     b.add_solid(lattice_box([0, 0, 0], [W, H, 0], dx, 2))
-    b.add_body(Body(name="floor"), shape_particles(Box((-0.02, -3 * dx, 0), (W + 0.02, 0, 0)), dx, 2, 3))
+    floor = Box((-0.02, -3 * dx, 0), (W + 0.02, 0, 0))
+    x = shape_particles(floor, dx, 2, 3)
+    b.add_body(Body(name="floor", contact=contact), x, shape_normals(floor, x, dx, 2))
     V, ramp = 0.02, 0.01
-    press = Body(name="press", motion=((0.0, 0.0, 0.0, 0.0), (ramp, 0.0, -V, 0.0)))
-    b.add_body(press, shape_particles(Box((-0.02, H, 0), (W + 0.02, H + 3 * dx, 0)), dx, 2, 3))
+    press = Box((-0.02, H, 0), (W + 0.02, H + 3 * dx, 0))
+    x = shape_particles(press, dx, 2, 3)
+    b.add_body(Body(name="press", motion=((0.0, 0.0, 0.0, 0.0), (ramp, 0.0, -V, 0.0)), contact=contact), x,
+               shape_normals(press, x, dx, 2))
     model, v0 = b.finalize(device=device)
     opts = SolverOptions()
     dt = stable_time_step(model, opts.cfl)
@@ -84,11 +85,26 @@ def test_compressed_block_loads_the_plates_by_the_plane_strain_modulus(device):
         s, o = o, s
         if k % every == 0:
             r = diag.sample(s, k * dt)
-            rows.append((k * dt, r["press_fy"], r["floor_fy"], r["press_uy"]))
+            rows.append((k * dt, r["press_fy"], r["floor_fy"], r["press_uy"], r["press_fx"]))
     assert solver.check() == 0
-    t, f_press, f_floor, u = np.array(rows).T
+    t, f_press, f_floor, u, f_x = np.array(rows).T
     late = t > 0.03
     slope = np.polyfit(-u[late], f_press[late], 1)[0]
-    expected = E / (1 - nu**2) * W / H
-    assert abs(slope - expected) / expected < 0.02, (slope, expected)
-    np.testing.assert_allclose(f_floor[late], -f_press[late], rtol=0.01)
+    return slope, E / (1 - nu**2) * W / H, f_press[late], f_floor[late], f_x[late]
+
+
+def test_compressed_block_loads_the_plates_by_the_plane_strain_modulus(device):
+    # Free slip at both plates: uniaxial stress in the plane, F / W = E' eps with E' = E / (1 - nu^2).
+    # The interface between ice and body particles adds a compliance of about one spacing to the block's
+    # height, so the slope converges at first order: measured -4.4% at dx = H/20, -1.5% at H/40. Required:
+    # within 2.5% at H/40 and the error shrinking by at least 1.5x with the spacing halved. A plane-stress
+    # modulus is 10% off; stuck (no-slip) plates are 22% stiffer; the paper's plain Eq. 9 coupling moves
+    # away from E' as dx shrinks (+1.3%, +3.7%: the copied tangential stress grips the block's
+    # corners). The floor carries the press force back (action and reaction within 1%), and there is no
+    # tangential force.
+    slope_c, expected, _, _, _ = _compress_block(device, 0.005)
+    slope, expected, f_press, f_floor, f_x = _compress_block(device, 0.0025)
+    err_c, err = abs(slope_c - expected) / expected, abs(slope - expected) / expected
+    assert err < 0.025 and err_c / err > 1.5, (err_c, err)
+    np.testing.assert_allclose(f_floor, -f_press, rtol=0.01)
+    assert np.max(np.abs(f_x)) < 1e-9 * np.max(np.abs(f_press))

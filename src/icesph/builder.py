@@ -46,6 +46,7 @@ class ModelBuilder:
         self._solid_v: list[np.ndarray] = []
         self._dummy: list[np.ndarray] = []
         self._dummy_body: list[np.ndarray] = []
+        self._normals: list[np.ndarray] = []
         self.bodies: list[Body] = []
         self._loads: list[tuple[np.ndarray, np.ndarray]] = []
         self.load_window = (0.0, 0.0)
@@ -63,12 +64,21 @@ class ModelBuilder:
         self._solid_v.append(np.array(v, dtype=float))
         return slice(start, start + len(positions))
 
-    def add_body(self, body: Body, positions: np.ndarray) -> int:
-        """Add a wall or rigid body made of the dummy particles at ``positions``; returns its index."""
+    def add_body(self, body: Body, positions: np.ndarray, normals: np.ndarray | None = None) -> int:
+        """Add a wall or rigid body made of the dummy particles at ``positions``; returns its index.
+        ``normals``: outward unit surface normals at them (:func:`icesph.bodies.shape_normals`), used by
+        frictionless contact; estimated from the particle cloud if not given."""
+        from .bodies.shapes import cloud_normals
+
         index = len(self.bodies)
         positions = np.asarray(positions, dtype=float).reshape(-1, 3)
         if len(positions) == 0:
             raise ValueError(f"body {body.name!r} has no particles")
+        if body.kind == "dummy" and body.contact == "frictionless":
+            n = cloud_normals(positions, self.spacing) if normals is None else np.asarray(normals, float).reshape(-1, 3)
+        else:
+            n = np.zeros_like(positions)
+        self._normals.append(n)
         self.bodies.append(body)
         self._dummy.append(positions)
         self._dummy_body.append(np.full(len(positions), index, dtype=np.int32))
@@ -92,6 +102,7 @@ class ModelBuilder:
         order = sorted(range(len(self.bodies)), key=lambda b: self.bodies[b].kind != "clamp")
         dummy = np.concatenate([self._dummy[b] for b in order]) if order else np.zeros((0, 3))
         dummy_body = [self._dummy_body[b] for b in order]
+        normals = np.concatenate([np.zeros((len(solid), 3))] + [self._normals[b] for b in order])
         clamp_count = sum(len(self._dummy[b]) for b in order if self.bodies[b].kind == "clamp")
         x0 = np.concatenate([solid, dummy])
         ns, n = len(solid), len(x0)
@@ -130,6 +141,7 @@ class ModelBuilder:
             particle_rho0=wp.array(np.full(n, rho0, dtype=dt), dtype=F, device=device),
             particle_body=wp.array(body, dtype=wp.int32, device=device),
             particle_load=wp.array(load.astype(dt), dtype=V, device=device),
+            particle_normal=wp.array(normals.astype(dt), dtype=V, device=device),
             body_velocity=wp.array(body_v.astype(dt), dtype=V, device=device),
             body_motion_start=wp.array(motion_start, dtype=wp.int32, device=device),
             body_motion_time=wp.array(motion_t.astype(dt), dtype=F, device=device),

@@ -69,6 +69,8 @@ class Diagnostics:
     With ``body_impulse`` (the solver's per-body-particle impulse, :mod:`icesph.bodies.forces`), each body
     ``b`` adds ``b_fx, b_fy`` (``b_fz`` in 3D): the mean ice force on it since the previous sample [N] (per
     metre in 2D; zero at the first sample), and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m].
+    A plastic material adds ``eps_p_max``, the largest accumulated plastic strain in the solid, and
+    ``eps_p_max_x0, eps_p_max_y0`` (``_z0``): the reference position of the particle that holds it [m].
     """
 
     def __init__(self, model: Model, probes: list[Probe], body_impulse: wp.array | None = None):
@@ -77,6 +79,7 @@ class Diagnostics:
         self.body_impulse = body_impulse
         self._last_time = 0.0
         self._body_of = model.host["body"][model.solid_count:]
+        self.plastic = hasattr(model.material, "cohesion_at")
         F, dev = model.scalar, model.device
         self._energies, self._probe_kernel = _kernels(F, model.material.device(F))
         self._mat_params = model.material.device_params(F)
@@ -102,6 +105,8 @@ class Diagnostics:
     def columns(self) -> list[str]:
         axes = "xyz"[: self.model.dim]
         names = ["kinetic_energy", "strain_energy"] + [p.name for p in self.probes]
+        if self.plastic:
+            names += ["eps_p_max"] + [f"eps_p_max_{a}0" for a in axes]
         if self.body_impulse is not None:
             for b in self.model.bodies:
                 names += [f"{b.name}_f{a}" for a in axes] + [f"{b.name}_u{a}" for a in axes]
@@ -129,10 +134,17 @@ class Diagnostics:
             values = self._probe_out.numpy()
             for k, probe in enumerate(self.probes):
                 out[probe.name] = float(values[k])
+        if self.plastic:
+            eps = state.particle_eps_p.numpy()[: m.solid_count]
+            k = int(np.argmax(eps))
+            out["eps_p_max"] = float(eps[k])
+            for a in range(m.dim):
+                out[f"eps_p_max_{'xyz'[a]}0"] = float(m.host["x0"][k, a])
         if self.body_impulse is not None and m.bodies:
             dim = m.dim
             per_body = np.zeros((len(m.bodies), 3))
             np.add.at(per_body, self._body_of, self.body_impulse.numpy()[: len(self._body_of)].astype(np.float64))
+
             elapsed = time - self._last_time
             force = per_body / elapsed if elapsed > 0 else np.zeros_like(per_body)
             self.body_impulse.zero_()

@@ -232,6 +232,8 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     series = read_timeseries(out_dir / "timeseries.csv")
     if plots:
         plot_run(out_dir, series, sim.build.probes, sim.build.reference, sim.build.reference_label)
+        if hasattr(sim.case, "postprocess"):
+            sim.case.postprocess(out_dir, series, cfg)
     log(f"done: {sim.step_count} steps in {wall:.1f} s "
         f"({summary['particle_steps_per_second']:.3g} particle-steps/s); output in {out_dir}")
     return RunResult(out_dir, summary, series)

@@ -34,16 +34,26 @@ class Body:
       from their own strain rate, so the solid is built in (zero displacement inside the clamp). Eq. 9's
       interpolated stress carries no moment across a clamped root: it copies the root's stress into the
       wall, so a uniform shear there meets no resistance, and a clamped plate swings about its root.
+
+    contact (dummy bodies): ``"frictionless"`` (default): each ice-body pair force of Eq. 6 is projected on
+    the body's outward surface normal at the body particle and kept only where it pushes (no friction, no
+    adhesion); ``"paper"``: the plain Eq. 6/9 pair force. With the paper's coupling the copied stress
+    tensor transmits tangential forces too, and where the body's lattice surface is curved (a bearing, a
+    hull) the ice locks into its steps at the particle scale: in three-point bending the supports then
+    act as pins, not rollers.
     """
 
     name: str
     velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
     motion: tuple[tuple[float, float, float, float], ...] = ()
     kind: str = "dummy"
+    contact: str = "frictionless"
 
     def __post_init__(self):
         if self.kind not in ("dummy", "clamp"):
             raise ValueError(f"body {self.name!r}: kind must be 'dummy' or 'clamp', got {self.kind!r}")
+        if self.contact not in ("frictionless", "paper"):
+            raise ValueError(f"body {self.name!r}: contact must be 'frictionless' or 'paper', got {self.contact!r}")
         if self.motion:
             t = np.array([row[0] for row in self.motion], dtype=float)
             if any(len(row) != 4 for row in self.motion) or np.any(np.diff(t) <= 0):
@@ -76,7 +86,8 @@ class Model:
     smoothing_length: h [m]; particle_mass [kg] (per metre in 2D), shape (n,); particle_x0: reference
     positions [m], (n, 3); particle_rho0: reference density [kg/m^3], (n,); particle_body: -1 for the
     deformable solid, else the body index, (n,); particle_load: external load as an acceleration [m/s^2]
-    acting while ``load_window`` holds, (n, 3); body_velocity: the bodies' velocities in the current step [m/s],
+    acting while ``load_window`` holds, (n, 3); particle_normal: the outward surface normal of a body particle
+    with frictionless contact, zero elsewhere, (n, 3); body_velocity: the bodies' velocities in the current step [m/s],
     (bodies, 3), set from their velocity histories ``body_motion_*`` (rows ``start[b]:start[b+1]``).
     """
 
@@ -95,6 +106,7 @@ class Model:
     particle_rho0: wp.array
     particle_body: wp.array
     particle_load: wp.array
+    particle_normal: wp.array
     body_velocity: wp.array
     body_motion_start: wp.array
     body_motion_time: wp.array

@@ -7,9 +7,10 @@ by Eq. 9 (:mod:`icesph.boundaries.dummy`), and the ice force on them (Eq. 10) is
 
 from ..state import Body
 from .motion import body_motion_kernel
-from .shapes import Box, Disc, Polygon, shape_particles
+from .shapes import Box, Disc, Polygon, cloud_normals, shape_normals, shape_particles
 
-__all__ = ["Box", "Disc", "Polygon", "shape_particles", "body_motion_kernel", "shape_from_config", "add_bodies"]
+__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals", "cloud_normals", "body_motion_kernel",
+           "shape_from_config", "add_bodies"]
 
 
 def shape_from_config(s):
@@ -26,11 +27,10 @@ def add_bodies(builder, bodies) -> None:
     from ..errors import CaseError
 
     for k, b in enumerate(bodies):
-        x = shape_particles(shape_from_config(b.shape), builder.spacing, builder.dim, b.layers)
+        shape = shape_from_config(b.shape)
+        x = shape_particles(shape, builder.spacing, builder.dim, b.layers)
         if len(x) == 0:
             raise CaseError(f"bodies.{k}.shape ({b.name!r}): no particle of spacing {builder.spacing} m fits inside")
-        for row in b.motion:
-            if len(row) != 4:
-                raise CaseError(f"bodies.{k}.motion: rows must be [t, vx, vy, vz]")
-        body = Body(name=b.name, velocity=tuple(b.velocity), motion=tuple(tuple(r) for r in b.motion))
-        builder.add_body(body, x)
+        body = Body(name=b.name, velocity=tuple(b.velocity), motion=tuple(tuple(r) for r in b.motion),
+                    contact=b.contact)
+        builder.add_body(body, x, shape_normals(shape, x, builder.spacing, builder.dim))

@@ -6,7 +6,8 @@ For a body particle :math:`d` and its ice neighbours :math:`j` the momentum pass
 
 .. math::  F_b = \sum_{d \in b} m_d \sum_{j \in \text{ice}} m_j \left(S_d + S_j + f_{dj}^n (R_d + R_j)\right)\nabla_d W_{dj},
 
-which is Eq. 10 when the kernel correction and the artificial stress are off, and keeps the momentum of ice
+projected on the body normal and kept only where it pushes for frictionless contact, exactly as the ice
+receives it. This is Eq. 10 when the kernel correction and the artificial stress are off, and keeps the momentum of ice
 plus bodies in balance when they are on. Each step adds :math:`\Delta t\,F_d` to a per-particle impulse
 (each particle owns its entry: no atomics, safe to split over threads); the output step sums it per body
 and divides by the time since the last output, so ``<body>_fx`` is the mean force over the output
@@ -39,6 +40,7 @@ def body_impulse_kernel(F, kernel_correction: bool):
         art_stress: wp.array(dtype=M),
         correction: wp.array(dtype=M),
         mass: wp.array(dtype=F),
+        normal: wp.array(dtype=V),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         solid_count: int,
@@ -53,6 +55,8 @@ def body_impulse_kernel(F, kernel_correction: bool):
         if wp.static(kernel_correction):
             si = si * correction[i]
         ri = art_stress[i]
+        ni = normal[i]
+        frictionless = wp.dot(ni, ni) > F(0.0)
         acc = V()
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
@@ -74,7 +78,11 @@ def body_impulse_kernel(F, kernel_correction: bool):
             if wp.static(kernel_correction):
                 sj = sj * correction[j]
             t = si + sj + fn * (ri + art_stress[j])
-            acc += mass[j] * (t * gradw)
+            fij = mass[j] * (t * gradw)
+            if frictionless:
+                # the same projection as the momentum pass gives the ice (-ni: the push on the body)
+                fij = wp.min(wp.dot(fij, ni), F(0.0)) * ni
+            acc += fij
         impulse[i - solid_count] = impulse[i - solid_count] + (p.dt * mass[i]) * acc
 
     return body_impulse

@@ -1,10 +1,13 @@
 """Body shapes and their dummy particles.
 
-A shape is filled with particles on the global lattice ``(k + 1/2) dx`` in every direction (the lattice
-the ice is laid out on when its box starts at a multiple of dx), keeping only the points inside the shape
-whose depth below its surface is less than ``layers * dx``: a shell as thick as the kernel support needs
-(3 layers for h = 1.3 dx, support 2.6 dx), however large the body. In 2D the shapes live in the xy plane;
-in 3D a disc is a cylinder along z and a polygon a prism along z, both over ``z_range``.
+Boxes and polygons are filled with particles on the global lattice ``(k + 1/2) dx`` in every direction
+(the lattice the ice is laid out on when its box starts at a multiple of dx), keeping only the points
+inside the shape whose depth below its surface is less than ``layers * dx``: a shell as thick as the
+kernel support needs (3 layers for h = 1.3 dx, support 2.6 dx), however large the body. A disc is instead
+made of concentric rings at depths ``(k + 1/2) dx`` with about ``dx`` between neighbours, so its surface is
+round at the particle scale: a lattice disc has flat steps, and a beam resting on a step is pinned, not
+supported on a roller. In 2D the shapes live in the xy plane; in 3D a disc is a cylinder along z and a
+polygon a prism along z, both over ``z_range`` (lattice along z).
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Box", "Disc", "Polygon", "shape_particles"]
+__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals", "cloud_normals"]
 
 
 @dataclass(frozen=True)
@@ -89,8 +92,32 @@ class Polygon:
         return d
 
 
+def _rings(disc: Disc, spacing: float, dim: int, layers: int) -> np.ndarray:
+    c = np.asarray(disc.center, float)
+    pts = []
+    for k in range(layers):
+        r = disc.radius - (k + 0.5) * spacing
+        if r <= 0.25 * spacing:
+            if r > -0.5 * spacing:
+                pts.append(c[None, :2])
+            break
+        count = max(2, 2 * int(round(np.pi * r / spacing)))  # even: a point at the top and at the bottom
+        angle = 0.5 * np.pi + 2.0 * np.pi * np.arange(count) / count
+        pts.append(np.stack([c[0] + r * np.cos(angle), c[1] + r * np.sin(angle)], axis=1))
+    xy = np.concatenate(pts) if pts else np.zeros((0, 2))
+    if dim == 2:
+        return np.column_stack([xy, np.zeros(len(xy))])
+    z0, z1 = disc.z_range
+    z = (np.arange(int(np.floor(z0 / spacing - 0.5)), int(np.ceil(z1 / spacing - 0.5)) + 1) + 0.5) * spacing
+    z = z[(z > z0) & (z < z1)]
+    return np.array([[p[0], p[1], zz] for zz in z for p in xy]).reshape(-1, 3)
+
+
 def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
-    """Lattice points (k, 3) inside ``shape`` with depth below its surface < ``layers * spacing``."""
+    """Particles (k, 3) of ``shape`` down to a depth of ``layers * spacing`` below its surface: rings for a
+    disc, lattice points for the other shapes."""
+    if isinstance(shape, Disc):
+        return _rings(shape, spacing, dim, layers)
     lo, hi = shape.bounds(dim)
     axes = []
     for d in range(dim):
@@ -104,3 +131,33 @@ def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
     depth = shape.depth(x, dim)
     keep = (depth > 0.0) & (depth < layers * spacing)
     return x[keep]
+
+
+def shape_normals(shape, x: np.ndarray, spacing: float, dim: int) -> np.ndarray:
+    """Outward unit normals (k, 3) of ``shape`` at the particles ``x``: minus the gradient of the depth
+    below the surface (central differences over a quarter spacing), i.e. the direction to the nearest
+    surface point."""
+    step = 0.25 * spacing
+    grad = np.zeros((len(x), 3))
+    for d in range(dim):
+        e = np.zeros(3)
+        e[d] = step
+        grad[:, d] = (shape.depth(x + e, dim) - shape.depth(x - e, dim)) / (2 * step)
+    n = -grad
+    norm = np.linalg.norm(n, axis=1)
+    n[norm > 0] /= norm[norm > 0, None]
+    return n
+
+
+def cloud_normals(x: np.ndarray, spacing: float) -> np.ndarray:
+    """Outward normals (k, 3) of a body given only by its particles: away from the centroid of each
+    particle's neighbours within 2.5 spacings (good in the outer layer, where the ice meets the body)."""
+    n = np.zeros_like(x)
+    for i in range(len(x)):
+        d = x - x[i]
+        near = np.einsum("kd,kd->k", d, d) < (2.5 * spacing) ** 2
+        v = -d[near].mean(axis=0)
+        length = np.linalg.norm(v)
+        if length > 1e-9 * spacing:
+            n[i] = v / length
+    return n

@@ -4,7 +4,8 @@
 * ``Setup``: the pydantic model of its ``[setup]`` table, with a ``kind`` literal equal to the case name;
 * ``build(config, builder) -> CaseBuild``: lays out particles, bodies, loads and probes;
 * ``QUICK``: ``--set`` style overrides for the quick variant that runs in the test suite;
-* ``check(run_dir) -> list[CheckResult]``: the physical metrics against their references.
+* ``check(run_dir, series, config) -> list[CheckResult]``: the physical metrics against their references;
+* optionally ``postprocess(run_dir, series, config) -> list[Path]``: the case's own plots.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ __all__ = ["CASES", "case_module", "case_names", "case_path", "setup_models"]
 CASES = {
     "oscillating-plate": "oscillating_plate",
     "cantilever": "cantilever",
+    "three-point-bending": "three_point_bending",
 }
 
 

@@ -98,6 +98,9 @@ class BodyConfig(Strict):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$", description="name, used in output columns")
     shape: Shape
     layers: int = Field(3, ge=1, le=16, description="particle layers below the surface [-]")
+    contact: Literal["frictionless", "paper"] = Field(
+        "frictionless", description="frictionless, unilateral contact (default) or the paper's plain Eq. 9 coupling"
+    )
     velocity: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3, description="velocity [m/s]")
     motion: list[list[float]] = Field(
         [], description="velocity history instead of velocity: rows [t, vx, vy, vz] [s, m/s], t increasing"

@@ -154,7 +154,7 @@ class Solver:
         plan.add(
             self._rates, m.particle_count,
             [s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
-             m.particle_body, m.body_velocity, nb.count, nb.index, m.solid_count, m.strained_count, params],
+             m.particle_body, m.body_velocity, m.particle_normal, nb.count, nb.index, m.solid_count, m.strained_count, params],
             [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction],
             offset=0,
         )
@@ -180,7 +180,7 @@ class Solver:
         plan.add(
             self._momentum, m.solid_count,
             [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
-             self.art_stress, self.correction, m.particle_mass, m.particle_load, nb.count, nb.index, s_in.step,
+             self.art_stress, self.correction, m.particle_mass, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
              m.solid_count, self.F(kick), self.speed_limit, self.params],
             [s_out.particle_v, s_out.particle_a, step_out, self.unstable],
             offset=0,
@@ -188,7 +188,7 @@ class Solver:
         plan.add(
             self._body_impulse, m.particle_count - m.solid_count,
             [s_out.particle_x, s_out.particle_rho, s_out.particle_stress, self.art_stress, self.correction,
-             m.particle_mass, nb.count, nb.index, m.solid_count, params],
+             m.particle_mass, m.particle_normal, nb.count, nb.index, m.solid_count, params],
             [self.body_impulse],
             offset=m.solid_count,
         )

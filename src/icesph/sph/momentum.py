@@ -16,7 +16,8 @@ with tension-positive stress, :math:`f_{ij} = W_{ij}/W(\Delta d, h)`, the artifi
 Optionally (``kernel_correction``) the stress terms carry the correction matrices of
 :mod:`icesph.sph.rates`, :math:`\sigma_i B_i/\rho_i^2 + \sigma_j B_j/\rho_j^2`, which keeps the pair force
 antisymmetric (momentum is conserved) and restores the gradient's first-order consistency near free
-surfaces. The viscosity is applied between solid particles only (free slip at walls and bodies, paper Sec. 3.3). Velocities in the
+surfaces. A pair with a particle of a body with frictionless contact keeps only the part of its force
+along the body's outward normal, and only where it pushes (:class:`icesph.state.Body`). The viscosity is applied between solid particles only (free slip at walls and bodies, paper Sec. 3.3). Velocities in the
 viscosity are the half-step ones. The kernel then closes the velocity-Verlet step,
 :math:`v^{n+1} = v^n + \tfrac{\Delta t}{2}(a^n + a^{n+1})`, and flags a non-finite or runaway velocity.
 """
@@ -50,6 +51,7 @@ def momentum_kernel(F, kernel_correction: bool):
         correction: wp.array(dtype=M),
         mass: wp.array(dtype=F),
         load: wp.array(dtype=V),
+        normal: wp.array(dtype=V),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         step_in: wp.array(dtype=wp.int32),
@@ -93,7 +95,13 @@ def momentum_kernel(F, kernel_correction: bool):
             if wp.static(kernel_correction):
                 sj = sj * correction[j]
             t = si + sj + fn * (ri + art_stress[j])
-            acc += mass[j] * (t * gradw)
+            fij = mass[j] * (t * gradw)
+            if j >= solid_count:
+                nj = normal[j]
+                if wp.dot(nj, nj) > F(0.0):
+                    # frictionless, unilateral contact with a body: keep the push along its normal
+                    fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj
+            acc += fij
             if j < solid_count:
                 vij = vi - (v[j] + half_dt * a[j])
                 vr = wp.dot(vij, xij)

@@ -17,7 +17,10 @@ For a solid particle :math:`i`, with half-step velocities :math:`v^{n+1/2} = v^n
   (Eq. 5 as printed carries :math:`m_i` in front; :math:`\rho_i` is what makes it dimensionally right.)
 * XSPH (paper Eq. 7): :math:`\dot x_i = v_i + \bar\varepsilon \sum_{j \in \text{solid}} V_j (v_j - v_i) W_{ij}`.
 
-Body particles take part with their body's velocity; they are skipped by XSPH (free slip). They are
+Body particles take part with their body's velocity; they are skipped by XSPH (free slip). For a body
+with frictionless contact only the normal part of that velocity counts: seen from ice particle i, a body
+particle with outward normal n moves at :math:`v_i - ((v_i - v_b)\cdot n)\,n`, so sliding along the
+body strains nothing (with the body's own velocity the wall would shear the ice as if it stuck). They are
 moved with their body's prescribed velocity. Clamp particles (indices ``[solid_count, strained_count)``)
 also get a velocity gradient: they are solid material held at the body's motion, and their stress comes
 from their own deformation (see :mod:`icesph.boundaries`).
@@ -59,6 +62,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         mass: wp.array(dtype=F),
         body: wp.array(dtype=wp.int32),
         body_velocity: wp.array(dtype=V),
+        normal: wp.array(dtype=V),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         solid_count: int,
@@ -105,6 +109,10 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
                 vj = v[j] + half_dt * a[j]
             else:
                 vj = body_velocity[body[j]]
+                nj = normal[j]
+                if i < solid_count and wp.dot(nj, nj) > F(0.0):
+                    # frictionless body: it moves the ice along its normal only; sliding is no strain
+                    vj = vi - wp.dot(vi - vj, nj) * nj
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
             vol = mass[j] / rho[j]

@@ -1,0 +1,278 @@
+r"""Three-point bending of a sea-ice beam (paper Sec. 5.2; experiment Ji et al. 2011).
+
+A beam of length L and thickness H (2D, plane strain, b = 1 m) rests on two lower bearings a span S apart
+and is loaded at midspan by an upper bearing that moves down at ``load_speed`` (ramped up over
+``ramp_time``). The three bearings are discs of dummy particles (:mod:`icesph.bodies`), free slip. Gravity
+is off, as in the flexural-strength formula, which leaves out the beam's weight.
+
+Measured: the load F on the upper bearing (Eq. 10, column ``load_fy``), the flexural stress
+:math:`\sigma_f = 3FS/(2bH^2)`, and the beam's midspan deflection :math:`\delta`: the neutral-axis
+displacement at midspan relative to the mean of those over the two supports (which removes the
+indentation at the three bearings). References:
+
+* beam theory with shear (Timoshenko; S/H = 8.6 is too short for Euler-Bernoulli):
+  :math:`\delta/F = S^3/(48E'I) + S/(4\kappa G A)` with :math:`E' = E/(1-\nu^2)` (plane strain),
+  :math:`I = bH^3/12`, :math:`A = bH`, :math:`\kappa = 5/6`;
+* the material's plane-strain tensile strength from the material-point driver
+  (:meth:`icesph.materials.DruckerPrager.plane_strain_tensile_strength`);
+* the measured flexural strength of sea ice (see ``FLEXURAL_STRENGTH_RANGE``).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ...bodies import Disc, shape_normals, shape_particles
+from ...builder import lattice_box
+from ...config.base import Strict
+from ...materials import material_from_config
+from ...state import Body
+from ..common import CaseBuild, CheckResult, Probe
+
+__all__ = ["Setup", "build", "check", "postprocess", "QUICK", "FLEXURAL_STRENGTH_RANGE", "compliance"]
+
+#: Flexural strength of natural sea ice measured in beam tests [Pa]: Timco & O'Brien (1994) collect 939 tests,
+#: nearly all between 0.1 and 1.0 MPa; the Ji et al. (2011) beams lie inside that range.
+FLEXURAL_STRENGTH_RANGE = (0.1e6, 1.0e6)
+
+#: the quick variant: 8 particles through the thickness, loaded at a speed inside the rate-independent range
+QUICK = [
+    "numerics.spacing=0.00875",
+    "setup.load_speed=0.02",
+    "setup.ramp_time=0.001",
+    "time.end_time=0.06",
+    "time.output_interval=0.0002",
+    "time.snapshot_interval=0.01",
+]
+
+
+class Setup(Strict):
+    kind: Literal["three-point-bending"]
+    length: float = Field(gt=0, description="beam length L [m]")
+    thickness: float = Field(gt=0, description="beam thickness H [m]")
+    span: float = Field(gt=0, description="distance S between the lower bearings [m]")
+    bearing_radius: float = Field(gt=0, description="radius of the bearings [m]")
+    bearing_layers: int = Field(3, ge=2, le=16, description="particle layers of each bearing [-]")
+    load_speed: float = Field(gt=0, description="downward speed of the upper bearing [m/s]")
+    ramp_time: float = Field(0.0, ge=0, description="the speed ramps up linearly over this time [s]")
+
+
+def _geometry(cfg):
+    s, dx = cfg.setup, cfg.numerics.spacing
+    nx = max(1, int(round(s.length / dx)))
+    ny = max(1, int(round(s.thickness / dx)))
+    length, thickness = nx * dx, ny * dx
+    return length, thickness, 0.5 * length
+
+
+def compliance(cfg) -> float:
+    """Timoshenko midspan deflection per unit load, delta / F [m/N] (per metre of width)."""
+    m = material_from_config(cfg.material)
+    _, h, _ = _geometry(cfg)
+    span = cfg.setup.span
+    e_ps = m.youngs_modulus / (1.0 - m.poisson_ratio**2)
+    inertia, area = h**3 / 12.0, h
+    return span**3 / (48.0 * e_ps * inertia) + span / (4.0 * (5.0 / 6.0) * m.shear_modulus * area)
+
+
+def build(cfg, builder) -> CaseBuild:
+    s, dx = cfg.setup, cfg.numerics.spacing
+    if s.span + 2 * dx > s.length:
+        from ...errors import CaseError
+
+        raise CaseError(f"setup.span = {s.span!r}: expected less than setup.length ({s.length!r}) minus 2 spacings")
+    length, h, xc = _geometry(cfg)
+    builder.add_solid(lattice_box([0.0, 0.0, 0.0], [length, h, 0.0], dx, 2))
+    r = s.bearing_radius
+    for name, x in (("support_left", xc - 0.5 * s.span), ("support_right", xc + 0.5 * s.span)):
+        disc = Disc((x, -r, 0.0), r)
+        pts = shape_particles(disc, dx, 2, s.bearing_layers)
+        pts = pts[pts[:, 1] < 0.0]
+        builder.add_body(Body(name=name), pts, shape_normals(disc, pts, dx, 2))
+    if s.ramp_time > 0:
+        motion = ((0.0, 0.0, 0.0, 0.0), (s.ramp_time, 0.0, -s.load_speed, 0.0))
+    else:
+        motion = ((0.0, 0.0, -s.load_speed, 0.0),)
+    disc = Disc((xc, h + r, 0.0), r)
+    pts = shape_particles(disc, dx, 2, s.bearing_layers)
+    pts = pts[pts[:, 1] > h]
+    builder.add_body(Body(name="load", motion=motion), pts, shape_normals(disc, pts, dx, 2))
+    probes = [
+        Probe("mid_uy", (xc, 0.5 * h, 0.0), 1),
+        Probe("left_uy", (xc - 0.5 * s.span, 0.5 * h, 0.0), 1),
+        Probe("right_uy", (xc + 0.5 * s.span, 0.5 * h, 0.0), 1),
+    ]
+    return CaseBuild(probes=probes)
+
+
+# -- measurements ------------------------------------------------------------------------------------------
+def flexural_stress(series, cfg) -> np.ndarray:
+    """sigma_f = 3 F S / (2 b H^2) [Pa], F the ice force on the upper bearing (upward positive)."""
+    _, h, _ = _geometry(cfg)
+    return 3.0 * series["load_fy"] * cfg.setup.span / (2.0 * h * h)
+
+
+def deflection(series) -> np.ndarray:
+    """Midspan neutral-axis deflection relative to the supports, downward positive [m]."""
+    return -(series["mid_uy"] - 0.5 * (series["left_uy"] + series["right_uy"]))
+
+
+def initial_stiffness(series, cfg) -> tuple[float, float]:
+    """Slope dF/d(delta) [N/m per m] fitted between 10% and 50% of the peak load (elastic, past the start
+    transient), and the peak load [N/m]."""
+    f = series["load_fy"]
+    d = deflection(series)
+    k_peak = int(np.argmax(f))
+    peak = float(f[k_peak])
+    sel = np.arange(len(f)) <= k_peak
+    sel &= (f >= 0.1 * peak) & (f <= 0.5 * peak)
+    if sel.sum() < 3:
+        return float("nan"), peak
+    return float(np.polyfit(d[sel], f[sel], 1)[0]), peak
+
+
+def _last_snapshot(run_dir: Path):
+    import h5py
+
+    snaps = sorted((Path(run_dir) / "snapshots").glob("snap_*.h5"))
+    if not snaps:
+        return None
+    with h5py.File(snaps[-1], "r") as f:
+        return {k: f[k][...] for k in ("position", "displacement", "plastic_strain", "body")} | {
+            "time": float(f.attrs["time"])
+        }
+
+
+def pieces(snap, cfg, softened_strain: float) -> int:
+    """Count the pieces of the beam in a snapshot: the connected sets of intact particles (plastic strain
+    below the fully softened value), linked when lattice neighbours; sets under 5% of the beam don't count."""
+    dx = cfg.numerics.spacing
+    ice = snap["body"] < 0
+    x0 = (snap["position"] - snap["displacement"])[ice]
+    intact = snap["plastic_strain"][ice] < softened_strain
+    ij = np.rint(x0[:, :2] / dx - 0.5).astype(int)
+    index = {tuple(k): n for n, k in enumerate(ij)}
+    label = -np.ones(len(ij), dtype=int)
+    sizes = []
+    for start in range(len(ij)):
+        if not intact[start] or label[start] >= 0:
+            continue
+        label[start] = len(sizes)
+        stack, size = [start], 0
+        while stack:
+            n = stack.pop()
+            size += 1
+            i, j = ij[n]
+            for nb in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+                m = index.get(nb)
+                if m is not None and intact[m] and label[m] < 0:
+                    label[m] = label[start]
+                    stack.append(m)
+        sizes.append(size)
+    return sum(1 for s in sizes if s >= 0.05 * len(ij))
+
+
+def crack_start(series, cfg, softened_strain: float):
+    """(time, x0, y0) of the first particle to soften fully, from the ``eps_p_max`` columns; None if none."""
+    hit = np.nonzero(series["eps_p_max"] >= softened_strain)[0]
+    if len(hit) == 0:
+        return None
+    k = hit[0]
+    return float(series["time"][k]), float(series["eps_p_max_x0"][k]), float(series["eps_p_max_y0"][k])
+
+
+def check(run_dir, series, cfg) -> list[CheckResult]:
+    mat = material_from_config(cfg.material)
+    dx = cfg.numerics.spacing
+    _, h, xc = _geometry(cfg)
+    out = []
+    stiffness, peak = initial_stiffness(series, cfg)
+    theory = 1.0 / compliance(cfg)
+    err = (stiffness - theory) / theory
+    out.append(CheckResult("initial slope dF/d(delta) [N/m^2]", stiffness, theory, "within 5% (Timoshenko)",
+                           abs(err) <= 0.05))
+    sigma_peak = 3.0 * peak * cfg.setup.span / (2.0 * h * h)
+    lo, hi = FLEXURAL_STRENGTH_RANGE
+    out.append(CheckResult("peak flexural stress [Pa]", sigma_peak, mat.plane_strain_tensile_strength(),
+                           f"in {lo / 1e6:g}-{hi / 1e6:g} MPa (sea ice)", lo <= sigma_peak <= hi))
+    eps_r = mat.softened_strain
+    start = crack_start(series, cfg, eps_r)
+    if start is None:
+        out.append(CheckResult("crack start: |x0 - midspan| [m]", float("nan"), 0.0, "no crack", False))
+    else:
+        _, x0, y0 = start
+        out.append(CheckResult("crack start: |x0 - midspan| [m]", abs(x0 - xc), 0.0, f"<= 3 dx ({3 * dx:.4g})",
+                               abs(x0 - xc) <= 3 * dx + 1e-12))
+        out.append(CheckResult("crack start: height y0 [m]", y0, 0.0, f"bottom row(s), < 2 dx ({2 * dx:.4g})",
+                               y0 < 2 * dx))
+    snap = _last_snapshot(run_dir)
+    count = pieces(snap, cfg, eps_r) if snap is not None else 0
+    out.append(CheckResult("pieces at the end [-]", count, 2, "2 (crack through the depth)", count == 2))
+    return out
+
+
+def postprocess(run_dir, series, cfg) -> list[Path]:
+    """Plots: flexural stress against time and against deflection (with beam theory), and the particles of
+    the last snapshot coloured by accumulated plastic strain."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run_dir = Path(run_dir)
+    written = []
+    sig = flexural_stress(series, cfg) / 1e6
+    d = deflection(series) * 1e3
+    mat = material_from_config(cfg.material)
+    st = mat.plane_strain_tensile_strength() / 1e6
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(series["time"], sig, lw=1.4, label="icesph")
+    ax.axhline(st, ls=":", c="k", lw=1, label=f"plane-strain tensile strength {st:.3g} MPa")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("flexural stress 3FS/(2bH²) [MPa]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    written.append(run_dir / "flexural_stress_time.png")
+    fig.savefig(written[-1], dpi=120)
+    plt.close(fig)
+
+    _, h, _ = _geometry(cfg)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(d, sig, lw=1.4, label="icesph")
+    dd = np.linspace(0, max(d.max(), 1e-6), 50)
+    ax.plot(dd, 3.0 * (dd / 1e3 / compliance(cfg)) * cfg.setup.span / (2 * h * h) / 1e6, "--",
+            label="elastic beam theory (Timoshenko)")
+    ax.set_ylim(min(0, sig.min()) * 1.1, max(sig.max() * 1.2, st * 1.2))
+    ax.set_xlabel("midspan deflection [mm]")
+    ax.set_ylabel("flexural stress [MPa]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    written.append(run_dir / "flexural_stress_deflection.png")
+    fig.savefig(written[-1], dpi=120)
+    plt.close(fig)
+
+    snap = _last_snapshot(run_dir)
+    if snap is not None:
+        x = snap["position"]
+        ice = snap["body"] < 0
+        fig, ax = plt.subplots(figsize=(10, 2.6))
+        ax.scatter(x[~ice, 0], x[~ice, 1], s=2, c="0.6")
+        sc = ax.scatter(x[ice, 0], x[ice, 1], s=3, c=snap["plastic_strain"][ice], cmap="inferno_r",
+                        vmin=0, vmax=min(mat.softened_strain, max(1e-12, snap["plastic_strain"][ice].max())))
+        fig.colorbar(sc, ax=ax, label="accumulated plastic strain [-]")
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {snap['time']:.4g} s")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        fig.tight_layout()
+        written.append(run_dir / "plastic_strain.png")
+        fig.savefig(written[-1], dpi=150)
+        plt.close(fig)
+    return written

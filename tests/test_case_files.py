@@ -80,3 +80,64 @@ def test_cli_prints_one_line_without_traceback(tmp_path):
 def test_cli_bad_set_syntax(capsys):
     assert main(["run", "oscillating-plate", "--set", "nonsense"]) == 2
     assert "key.path=value" in capsys.readouterr().err
+
+
+ICE = "three-point-bending"
+BAD_ICE = [
+    (["material.friction_angle_deg=90.0"], "material.friction_angle_deg = 90.0", "less than 90"),
+    (["material.friction_angle_deg=0.0"], "material.friction_angle_deg = 0.0", "greater than 0"),
+    (["material.dilatancy_angle_deg=40.0"], "material.dilatancy_angle_deg = 40.0", "<= material.friction_angle_deg"),
+    (["material.residual_cohesion=1.0e6"], "material.residual_cohesion = 1000000.0", "<= material.cohesion"),
+    (["material.softening_modulus=-1.0"], "material.softening_modulus = -1.0", "greater than or equal to 0"),
+    (["material.cohesion=-1.0"], "material.cohesion = -1.0", "greater than 0"),
+    (['material.model="steel"'], "material.model = 'steel'", "'elastic', 'drucker-prager'"),
+    (['material.yield_matching="outer"'], "material.yield_matching = 'outer'", "'paper' or 'plane-strain'"),
+    (["setup.load_speed=0.0"], "setup.load_speed = 0.0", "greater than 0"),
+    (["setup.span=0.8"], "setup.span = 0.8", "less than setup.length"),
+]
+
+
+@pytest.mark.parametrize("overrides,key,expected", BAD_ICE)
+def test_bad_ice_input_names_key_value_and_expectation(overrides, key, expected, tmp_path):
+    from icesph.run import Simulation
+
+    with pytest.raises(CaseError) as e:
+        Simulation(load_case(ICE, overrides))  # some checks need the geometry: still before any stepping
+    msg = str(e.value)
+    assert key in msg and expected.lower() in msg.lower(), msg
+
+
+def _with_body(tmp_path, body: str):
+    text = case_path("cantilever").read_text() + "\n" + body
+    path = tmp_path / "c.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    "body,expected",
+    [
+        ('[[bodies]]\nname = "wall"\n[bodies.shape]\ntype = "cube"\n', "bodies.0.shape.type = 'cube'"),
+        ('[[bodies]]\nname = "wall"\n[bodies.shape]\ntype = "disc"\ncenter = [0, 0, 0]\nradius = -1.0\n',
+         "bodies.0.shape.radius = -1.0"),
+        ('[[bodies]]\nname = "wall"\nmotion = [[0.0, 0, 0, 0], [0.0, 1, 0, 0]]\n[bodies.shape]\ntype = "box"\n'
+         'lo = [0, 0, 0]\nhi = [1, 1, 0]\n', "times [0.0, 0.0] must increase"),
+        ('[[bodies]]\nname = "2wall"\n[bodies.shape]\ntype = "box"\nlo = [0, 0, 0]\nhi = [1, 1, 0]\n',
+         "bodies.0.name = '2wall'"),
+        ('[[bodies]]\nname = "wall"\n[bodies.shape]\ntype = "box"\nlo = [0, 0, 0]\nhi = [1, 1, 0]\n'
+         'contact = "sticky"\n', "bodies.0.shape.contact"),
+    ],
+)
+def test_bad_bodies_are_named(tmp_path, body, expected):
+    with pytest.raises(CaseError) as e:
+        load_case(_with_body(tmp_path, body))
+    assert expected in str(e.value), str(e.value)
+
+
+def test_a_body_too_small_for_the_spacing_is_an_error(tmp_path):
+    from icesph.run import Simulation
+
+    path = _with_body(tmp_path, '[[bodies]]\nname = "pin"\n[bodies.shape]\ntype = "box"\nlo = [3, 0, 0]\n'
+                                'hi = [3.001, 0.001, 0]\n')
+    with pytest.raises(CaseError, match="bodies.0.shape"):
+        Simulation(load_case(path))

@@ -154,7 +154,7 @@ class Solver:
         plan.add(
             self._rates, m.particle_count,
             [s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
-             m.particle_body, m.body_velocity, m.particle_normal, nb.count, nb.index, m.solid_count, m.strained_count, params],
+             m.particle_body, m.body_velocity, m.particle_normal, s_in.particle_stress, self.art_stress, nb.count, nb.index, m.solid_count, m.strained_count, params],
             [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction],
             offset=0,
         )

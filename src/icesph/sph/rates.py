@@ -18,9 +18,14 @@ For a solid particle :math:`i`, with half-step velocities :math:`v^{n+1/2} = v^n
 * XSPH (paper Eq. 7): :math:`\dot x_i = v_i + \bar\varepsilon \sum_{j \in \text{solid}} V_j (v_j - v_i) W_{ij}`.
 
 Body particles take part with their body's velocity; they are skipped by XSPH (free slip). For a body
-with frictionless contact only the normal part of that velocity counts: seen from ice particle i, a body
-particle with outward normal n moves at :math:`v_i - ((v_i - v_b)\cdot n)\,n`, so sliding along the
-body strains nothing (with the body's own velocity the wall would shear the ice as if it stuck). They are
+with frictionless, unilateral contact (the default) the body velocity seen from ice particle i is
+:math:`v_i - ((v_i - v_b)\cdot n)\,n` (n the outward normal at the body particle) where the pair pushes in
+the momentum pass, so sliding along the body strains nothing (with the body's own velocity the wall shears
+the ice as if it stuck), and :math:`v_i` where the pair would pull, since the momentum pass drops that
+force: the strain a pair makes is then always conjugate to the force it carries, so contact neither
+creates nor destroys energy. (Without that, the quasi-static three-point bend gained 30% more strain
+energy than the load did work.) The push test uses the stresses of the start of the step, which the
+momentum pass of the previous step used. They are
 moved with their body's prescribed velocity. Clamp particles (indices ``[solid_count, strained_count)``)
 also get a velocity gradient: they are solid material held at the body's motion, and their stress comes
 from their own deformation (see :mod:`icesph.boundaries`).
@@ -63,6 +68,8 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         body: wp.array(dtype=wp.int32),
         body_velocity: wp.array(dtype=V),
         normal: wp.array(dtype=V),
+        sigma: wp.array(dtype=M),
+        art_stress: wp.array(dtype=M),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         solid_count: int,
@@ -111,8 +118,24 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
                 vj = body_velocity[body[j]]
                 nj = normal[j]
                 if i < solid_count and wp.dot(nj, nj) > F(0.0):
-                    # frictionless body: it moves the ice along its normal only; sliding is no strain
-                    vj = vi - wp.dot(vi - vj, nj) * nj
+                    # frictionless, unilateral body: where the pair pushes (the same test as the momentum
+                    # pass, on the stresses it last used), the body moves the ice along its normal only,
+                    # so sliding is no strain; where it would pull, the pair carries no force, so it
+                    # strains nothing either (work and strain energy stay conjugate)
+                    rhoj = rho[j]
+                    f = kern.w(r, p.inv_h, p.kernel_norm) * p.inv_w_dx
+                    fn = F(1.0)
+                    for _ in range(p.stress_n):
+                        fn = fn * f
+                    si = sigma[i] / (rhoi * rhoi)
+                    if wp.static(kernel_correction):
+                        si = si * correction[i]
+                    t = si + sigma[j] / (rhoj * rhoj) + fn * (art_stress[i] + art_stress[j])
+                    push = wp.dot(t * (kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij), nj) >= F(0.0)
+                    if push:
+                        vj = vi - wp.dot(vi - vj, nj) * nj
+                    else:
+                        vj = vi
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
             vol = mass[j] / rho[j]

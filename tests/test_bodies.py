@@ -108,3 +108,32 @@ def test_compressed_block_loads_the_plates_by_the_plane_strain_modulus(device):
     assert err < 0.025 and err_c / err > 1.5, (err_c, err)
     np.testing.assert_allclose(f_floor, -f_press, rtol=0.01)
     assert np.max(np.abs(f_x)) < 1e-9 * np.max(np.abs(f_press))
+
+
+def test_contact_neither_makes_nor_destroys_energy():
+    # Quasi-static three-point bending of an elastic beam (the shipped case at its quick resolution, elastic):
+    # the strain plus kinetic energy of the ice can only fall short of the work the upper bearing does on it
+    # (the mean force over each output interval times the bearing's travel in it) by what the viscosity and
+    # XSPH take. Measured: 0.944 of the work (0.949 without viscosity). Required: between 0.9 and 1.02. A
+    # contact whose forces and strains are not conjugate makes energy: clipping the pulling pairs without the
+    # matching velocity gradient gave 1.3; the Gray artificial stress at eps = 0.3 gives 1.029 here (and 10
+    # at H/16, where it broke the beam along its neutral axis).
+    from icesph.cases import three_point_bending as tpb
+    from icesph.config.loader import apply_overrides, parse_case, read_case_table
+    from icesph.run import Simulation
+
+    table, _ = read_case_table("three-point-bending")
+    table = apply_overrides(table, tpb.QUICK + ["time.end_time=0.012"])
+    table["material"] = {k: table["material"][k] for k in ("density", "youngs_modulus", "poisson_ratio")}
+    table["material"]["model"] = "elastic"
+    sim = Simulation(parse_case(table))
+    every = int(round(0.0005 / sim.dt))
+    work, u_prev = 0.0, 0.0
+    while sim.time < 0.012:
+        sim.advance(every)
+        row = sim.diagnostics.sample(sim.state, sim.time)
+        work += row["load_fy"] * (u_prev - row["load_uy"])
+        u_prev = row["load_uy"]
+    energy = row["strain_energy"] + row["kinetic_energy"]
+    assert work > 0.2  # J per metre: the beam is really loaded (about 2.6 kN/m at the end)
+    assert 0.9 <= energy / work <= 1.02, (energy, work)

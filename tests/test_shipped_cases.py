@@ -144,3 +144,60 @@ def test_unstable_run_stops_with_where_and_when(tmp_path):
     assert len(ts["time"]) >= 1
     snaps = sorted((tmp_path / "bad" / "snapshots").glob("snap_*.h5"))
     assert int(snaps[-1].stem.split("_")[1]) == summary["steps"]  # the bad state is kept for inspection
+
+
+# -- three-point bending (Drucker-Prager ice, moving bodies) ----------------------------------------------
+@pytest.fixture(scope="module")
+def bending_run(tmp_path_factory):
+    return _run("three-point-bending", tmp_path_factory.mktemp("tpb"))
+
+
+def test_bending_breaks_at_midspan_into_two_pieces(bending_run):
+    # Beam theory puts the largest tension at the bottom fibre under the load: the first particle to
+    # soften fully must sit in the bottom row within 3 spacings of midspan, and the crack must run up
+    # through the depth so that the intact particles form exactly two pieces.
+    cfg, res = bending_run
+    checks = {c.name: c for c in case_module("three-point-bending").check(res.out_dir, res.series, cfg)}
+    for name in ("crack start: |x0 - midspan| [m]", "crack start: height y0 [m]", "pieces at the end [-]",
+                 "crack position at the end x0 [m]"):
+        assert checks[name].passed, checks[name]
+
+
+def test_bending_first_yields_at_the_bottom_fibre_when_beam_theory_says(bending_run):
+    # Beam theory: the bottom row of particles (dx/2 above the bottom fibre) reaches the material's
+    # plane-strain tensile strength sigma_t (from the material-point driver) when the flexural stress
+    # 3FS/(2bH^2) is sigma_t / (1 - dx/H). The first plastic strain must appear there, under the load, and
+    # at that flexural stress up to 20%: measured +14% at H/8 (+10% at H/16), because the supports take a
+    # horizontal force of about 0.3 (0.2) of their reaction and stiffen the beam a little. A wrong cone
+    # (e.g. the Bui plane-strain matching, 23% weaker in plane-strain tension) or a failure that starts
+    # at a support misses it. The peak then lies above that stress (the crack must still grow).
+    from icesph.cases import three_point_bending as tpb
+    from icesph.materials import material_from_config
+
+    cfg, res = bending_run
+    s = res.series
+    sigma = tpb.flexural_stress(s, cfg)
+    dx, h = cfg.numerics.spacing, cfg.setup.thickness
+    expected = material_from_config(cfg.material).plane_strain_tensile_strength() / (1 - dx / h)
+    k = int(np.nonzero(s["eps_p_max"] > 0)[0][0])
+    _, _, xc = tpb._geometry(cfg)
+    assert abs(s["eps_p_max_x0"][k] - xc) <= 3 * dx and s["eps_p_max_y0"][k] < dx
+    assert abs(sigma[k] / expected - 1) <= 0.2, (sigma[k], expected)
+    assert sigma.max() >= expected
+
+
+def test_bending_snapshots_hold_the_material_state(bending_run):
+    # eps_p and the softened cohesion c = max(c_R, c0 - k eps_p) are written per particle.
+    from icesph.materials import material_from_config
+
+    cfg, res = bending_run
+    mat = material_from_config(cfg.material)
+    last = sorted((res.out_dir / "snapshots").glob("snap_*.h5"))[-1]
+    with h5py.File(last) as f:
+        eps, c, body = f["plastic_strain"][...], f["cohesion"][...], f["body"][...]
+    ice = body < 0
+    assert eps[ice].max() > mat.softened_strain  # the crack is in the snapshot
+    np.testing.assert_allclose(c, np.maximum(mat.residual_cohesion, mat.cohesion - mat.softening_modulus * eps))
+    assert np.all(eps[~ice] == 0)
+    for name in ("load_fy", "support_left_fy", "support_right_fy", "load_uy"):
+        assert name in res.series

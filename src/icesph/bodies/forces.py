@@ -69,15 +69,17 @@ def body_impulse_kernel(F, kernel_correction: bool):
             r = wp.sqrt(r2)
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
-            f = w * p.inv_w_dx
-            fn = F(1.0)
-            for _ in range(p.stress_n):
-                fn = fn * f
             rhoj = rho[j]
             sj = sigma[j] / (rhoj * rhoj)
             if wp.static(kernel_correction):
                 sj = sj * correction[j]
-            t = si + sj + fn * (ri + art_stress[j])
+            t = si + sj
+            if p.stress_eps > F(0.0):
+                f = w * p.inv_w_dx
+                fn = F(1.0)
+                for _ in range(p.stress_n):
+                    fn = fn * f
+                t = t + fn * (ri + art_stress[j])
             fij = mass[j] * (t * gradw)
             if frictionless:
                 # the same projection as the momentum pass gives the ice (-ni: the push on the body)

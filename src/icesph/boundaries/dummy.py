@@ -52,6 +52,7 @@ def dummy_stress_kernel(dim: int, F):
         if wsum > F(0.0):
             s = acc / wsum
         sigma[i] = s
-        art_stress[i] = art(s, rho[i], p.stress_eps)
+        if p.stress_eps > F(0.0):
+            art_stress[i] = art(s, rho[i], p.stress_eps)
 
     return dummy_stress

@@ -130,7 +130,9 @@ class Numerics(Strict):
     )
     viscosity_alpha: float = Field(1.0, ge=0, description="Monaghan artificial viscosity alpha [-]")
     viscosity_beta: float = Field(1.0, ge=0, description="Monaghan artificial viscosity beta [-]")
-    artificial_stress_epsilon: float = Field(0.3, ge=0, le=1.0, description="artificial stress epsilon [-]")
+    artificial_stress_epsilon: float = Field(
+        0.0, ge=0, le=1.0, description="Monaghan/Gray artificial stress epsilon [-] (paper: 0.3; see docs/design.md)"
+    )
     artificial_stress_exponent: int = Field(4, ge=1, le=12, description="artificial stress exponent n [-]")
     xsph_epsilon: float = Field(0.1, ge=0, le=1.0, description="XSPH epsilon-bar [-], paper Eq. 7")
     neighbor_skin: float = Field(0.2, ge=0, le=1.0, description="Verlet skin of the neighbour list, fraction of h [-]")

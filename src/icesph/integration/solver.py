@@ -47,7 +47,8 @@ class SolverOptions:
     """Numerical options of the SPH solid solver (defaults: the reference paper's values).
 
     cfl: Courant number on the P-wave speed [-]; visc_alpha, visc_beta: Monaghan artificial viscosity [-];
-    stress_eps, stress_n: artificial stress epsilon and exponent n (paper: 0.3, 4); xsph_eps: XSPH
+    stress_eps, stress_n: artificial stress epsilon and exponent n (paper: 0.3, 4; default 0: it feeds
+    energy into a loaded solid, see docs/design.md); xsph_eps: XSPH
     epsilon-bar (paper: 0.1); velocity_gradient: "sph" (the SPH gradient, kernel-corrected when
     kernel_correction is on: with the corrected Eq. 6 it forms the variationally consistent pair) or "sfdi"
     (paper Eq. 8); gravity [m/s^2];
@@ -59,7 +60,7 @@ class SolverOptions:
     cfl: float = 0.3
     visc_alpha: float = 1.0
     visc_beta: float = 1.0
-    stress_eps: float = 0.3
+    stress_eps: float = 0.0
     stress_n: int = 4
     xsph_eps: float = 0.1
     velocity_gradient: str = "sph"

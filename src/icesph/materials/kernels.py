@@ -42,6 +42,7 @@ def constitutive_kernel(dim: int, F, material_device):
         s, e = update(sigma[i], eps_p[i], grad_v[i], p.dt, mp)
         sigma_out[i] = s
         eps_p_out[i] = e
-        art_stress[i] = art(s, rho_new[i], p.stress_eps)
+        if p.stress_eps > F(0.0):
+            art_stress[i] = art(s, rho_new[i], p.stress_eps)
 
     return constitutive

@@ -76,6 +76,7 @@ def momentum_kernel(F, kernel_correction: bool):
         if wp.static(kernel_correction):
             si = si * correction[i]
         ri = art_stress[i]
+        use_art = p.stress_eps > F(0.0)
         acc = V()
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
@@ -87,14 +88,16 @@ def momentum_kernel(F, kernel_correction: bool):
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
             rhoj = rho[j]
-            f = w * p.inv_w_dx
-            fn = F(1.0)
-            for _ in range(p.stress_n):
-                fn = fn * f
             sj = sigma[j] / (rhoj * rhoj)
             if wp.static(kernel_correction):
                 sj = sj * correction[j]
-            t = si + sj + fn * (ri + art_stress[j])
+            t = si + sj
+            if use_art:
+                f = w * p.inv_w_dx
+                fn = F(1.0)
+                for _ in range(p.stress_n):
+                    fn = fn * f
+                t = t + fn * (ri + art_stress[j])
             fij = mass[j] * (t * gradw)
             if j >= solid_count:
                 nj = normal[j]

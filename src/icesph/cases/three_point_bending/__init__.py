@@ -34,7 +34,7 @@ from ...materials import material_from_config
 from ...state import Body
 from ..common import CaseBuild, CheckResult, Probe
 
-__all__ = ["Setup", "build", "check", "postprocess", "QUICK", "FLEXURAL_STRENGTH_RANGE", "compliance"]
+__all__ = ["Setup", "build", "check", "postprocess", "QUICK", "FLEXURAL_STRENGTH_RANGE", "compliance", "crack_position"]
 
 #: Flexural strength of natural sea ice measured in beam tests [Pa]: Timco & O'Brien (1994) collect 939 tests,
 #: nearly all between 0.1 and 1.0 MPa; the Ji et al. (2011) beams lie inside that range.
@@ -123,14 +123,14 @@ def deflection(series) -> np.ndarray:
 
 
 def initial_stiffness(series, cfg) -> tuple[float, float]:
-    """Slope dF/d(delta) [N/m per m] fitted between 10% and 50% of the peak load (elastic, past the start
-    transient), and the peak load [N/m]."""
+    """Slope dF/d(delta) [N/m per m] fitted between 20% and 80% of the peak load (past the start transient
+    of the ramp, before the first plastic strain at about 94% of the peak), and the peak load [N/m]."""
     f = series["load_fy"]
     d = deflection(series)
     k_peak = int(np.argmax(f))
     peak = float(f[k_peak])
     sel = np.arange(len(f)) <= k_peak
-    sel &= (f >= 0.1 * peak) & (f <= 0.5 * peak)
+    sel &= (f >= 0.2 * peak) & (f <= 0.8 * peak)
     if sel.sum() < 3:
         return float("nan"), peak
     return float(np.polyfit(d[sel], f[sel], 1)[0]), peak
@@ -213,7 +213,18 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
     snap = _last_snapshot(run_dir)
     count = pieces(snap, cfg, eps_r) if snap is not None else 0
     out.append(CheckResult("pieces at the end [-]", count, 2, "2 (crack through the depth)", count == 2))
+    where = crack_position(snap, eps_r) if snap is not None else float("nan")
+    out.append(CheckResult("crack position at the end x0 [m]", where, xc, f"within 3 dx ({3 * dx:.4g})",
+                           abs(where - xc) <= 3 * dx + 1e-12))
     return out
+
+
+def crack_position(snap, softened_strain: float) -> float:
+    """Median reference x of the fully softened ice particles in a snapshot [m] (nan if none)."""
+    ice = snap["body"] < 0
+    x0 = (snap["position"] - snap["displacement"])[ice]
+    broken = snap["plastic_strain"][ice] >= softened_strain
+    return float(np.median(x0[broken, 0])) if broken.any() else float("nan")
 
 
 def postprocess(run_dir, series, cfg) -> list[Path]:
@@ -249,6 +260,7 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     ax.plot(dd, 3.0 * (dd / 1e3 / compliance(cfg)) * cfg.setup.span / (2 * h * h) / 1e6, "--",
             label="elastic beam theory (Timoshenko)")
     ax.set_ylim(min(0, sig.min()) * 1.1, max(sig.max() * 1.2, st * 1.2))
+    ax.set_xlim(0, 3.0 * max(d[int(np.argmax(sig))], 1e-6))  # the beam's response, not the halves' fall
     ax.set_xlabel("midspan deflection [mm]")
     ax.set_ylabel("flexural stress [MPa]")
     ax.grid(alpha=0.3)

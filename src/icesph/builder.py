@@ -8,7 +8,25 @@ import warp as wp
 from .state import Body, Model
 from .types import numpy_dtype, scalar_type, vec_type
 
-__all__ = ["ModelBuilder", "lattice_box"]
+__all__ = ["ModelBuilder", "lattice_box", "TooManyParticles", "MAX_PARTICLES"]
+
+#: the largest particle count a case may ask for before any array is allocated (ICESPH_MAX_PARTICLES)
+MAX_PARTICLES = int(float(__import__("os").environ.get("ICESPH_MAX_PARTICLES", "5e7")))
+
+
+class TooManyParticles(ValueError):
+    """A geometry would need more particles than MAX_PARTICLES (usually a spacing typed too small)."""
+
+
+def check_count(counts, spacing: float) -> None:
+    total = 1
+    for c in counts:
+        total *= c
+    if total > MAX_PARTICLES:
+        raise TooManyParticles(
+            f"the geometry would need {total:.3g} particles at a spacing of {spacing!r} m (limit {MAX_PARTICLES:.3g}, "
+            f"ICESPH_MAX_PARTICLES)"
+        )
 
 
 def lattice_box(lo, hi, spacing: float, dim: int) -> np.ndarray:
@@ -18,10 +36,9 @@ def lattice_box(lo, hi, spacing: float, dim: int) -> np.ndarray:
     """
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
-    axes = []
-    for d in range(dim):
-        count = max(1, int(round((hi[d] - lo[d]) / spacing)))
-        axes.append(lo[d] + (np.arange(count) + 0.5) * spacing)
+    counts = [max(1, int(round((hi[d] - lo[d]) / spacing))) for d in range(dim)]
+    check_count(counts, spacing)
+    axes = [lo[d] + (np.arange(counts[d]) + 0.5) * spacing for d in range(dim)]
     if dim == 2:
         axes.append(np.zeros(1))
     grid = np.meshgrid(*axes, indexing="ij")

@@ -12,7 +12,7 @@ import tempfile
 from pathlib import Path
 
 from . import __version__
-from .errors import CaseError, InstabilityError, OutputError
+from .errors import CaseError, InstabilityError, OutputError, RunInterrupted
 
 __all__ = ["main"]
 
@@ -35,6 +35,21 @@ def _load(args):
 def _cmd_run(args) -> int:
     from .run import run_case
 
+    if args.resume:
+        from .config import load_case
+
+        out = Path(args.resume)
+        if args.case or args.set or args.quick or args.out or args.overwrite:
+            raise CaseError("--resume DIR continues the run in DIR with its own case.toml: give no case, "
+                            "--set, --quick, --out or --overwrite with it (--end-time may extend the run)")
+        if not (out / "case.toml").is_file():
+            raise OutputError(f"--resume {out}: no case.toml there; is it an icesph output folder?")
+        extra = [f"time.end_time={args.end_time!r}"] if args.end_time is not None else []
+        cfg = load_case(out / "case.toml", extra)
+        run_case(cfg, out, device=args.device, resume=True)
+        return 0
+    if not args.case:
+        raise CaseError("icesph run: give a CASE (a shipped case name or a TOML file), or --resume DIR")
     cfg = _load(args)
     out = Path(args.out) if args.out else Path("runs") / cfg.case.name
     run_case(cfg, out, device=args.device, overwrite=args.overwrite)
@@ -74,8 +89,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"icesph {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
-    def common(sp):
-        sp.add_argument("case", help="a shipped case name (see `icesph cases`) or a path to a TOML case file")
+    def common(sp, optional_case=False):
+        sp.add_argument("case", nargs="?" if optional_case else None,
+                        help="a shipped case name (see `icesph cases`) or a path to a TOML case file")
         sp.add_argument("--out", help="output folder (default: runs/<case name>)")
         sp.add_argument("--device", default="cpu", help="cpu, cuda or cuda:N (default: cpu)")
         sp.add_argument("--end-time", type=float, help="override time.end_time [s]")
@@ -84,7 +100,9 @@ def _parser() -> argparse.ArgumentParser:
         sp.add_argument("--overwrite", action="store_true", help="replace a run already in the output folder")
         sp.add_argument("--quick", action="store_true", help="the case's quick variant (as in the test suite)")
 
-    common(sub.add_parser("run", help="run a case"))
+    run = sub.add_parser("run", help="run a case, or resume one")
+    common(run, optional_case=True)
+    run.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its newest checkpoint")
     c = sub.add_parser("cases", help="list the shipped cases")
     c.add_argument("-v", "--verbose", action="store_true")
     common(sub.add_parser("check", help="run a case and print its validation metrics with pass/fail"))
@@ -105,6 +123,9 @@ def main(argv: list[str] | None = None) -> int:
     except InstabilityError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
+    except RunInterrupted as e:
+        print(f"stopped: {e}", file=sys.stderr)
+        return 130
     except KeyboardInterrupt:
         print("interrupted; the output written so far is kept", file=sys.stderr)
         return 130

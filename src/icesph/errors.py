@@ -1,6 +1,6 @@
 """Errors that reach the user as one clear message instead of a traceback."""
 
-__all__ = ["CaseError", "OutputError", "InstabilityError"]
+__all__ = ["CaseError", "OutputError", "InstabilityError", "RunInterrupted"]
 
 
 class CaseError(ValueError):
@@ -13,3 +13,7 @@ class OutputError(RuntimeError):
 
 class InstabilityError(RuntimeError):
     """The run blew up: non-finite or runaway velocities. The message says when and where."""
+
+
+class RunInterrupted(Exception):
+    """A run stopped by Ctrl-C or SIGTERM after writing its checkpoint; the message says how to resume."""

@@ -19,22 +19,23 @@ import numpy as np
 
 from . import __version__
 from ._warp import init, resolve_device
-from .builder import ModelBuilder
+from .builder import ModelBuilder, TooManyParticles
 from .cases.registry import case_module
 from .config.loader import resolved_toml
 from .diagnostics import Diagnostics
 from .bodies import add_bodies
-from .errors import CaseError, InstabilityError, OutputError
+from .errors import CaseError, InstabilityError, OutputError, RunInterrupted
 from .integration import Solver, SolverOptions, stable_time_step
 from .io.atomic import atomic_write_json, atomic_write_text
+from .io.checkpoint import CHECKPOINT, read_checkpoint, write_checkpoint
 from .io.plots import plot_run
 from .io.snapshots import SnapshotWriter
 from .io.timeseries import TimeSeriesWriter, read_timeseries
 from .materials import material_from_config
 
-__all__ = ["Simulation", "RunResult", "run_case", "prepare_output_dir"]
+__all__ = ["Simulation", "RunResult", "RunInterrupted", "run_case", "prepare_output_dir"]
 
-_RUN_MARKERS = ("summary.json", "case.toml", "timeseries.csv")
+_RUN_MARKERS = ("summary.json", "case.toml", "timeseries.csv", CHECKPOINT)
 
 
 @dataclass
@@ -66,14 +67,32 @@ class Simulation:
             dim=cfg.case.dimension, spacing=cfg.numerics.spacing, h_over_dx=cfg.numerics.h_over_dx, material=material
         )
         self.case = case_module(cfg.setup.kind)
-        self.build = self.case.build(cfg, builder)
-        add_bodies(builder, cfg.bodies)
+        try:
+            self.build = self.case.build(cfg, builder)
+            add_bodies(builder, cfg.bodies)
+        except TooManyParticles as e:
+            raise CaseError(f"numerics.spacing = {cfg.numerics.spacing!r}: {e}") from None
+        except (OverflowError, ZeroDivisionError, FloatingPointError) as e:
+            raise CaseError(f"setup: the numbers of the [setup] and [material] tables are out of range for "
+                            f"this case ({e})") from None
+        solid = len(builder.solid_positions())
+        if solid < 2**cfg.case.dimension:
+            raise CaseError(
+                f"numerics.spacing = {cfg.numerics.spacing!r}: the solid gets only {solid} particle(s); expected a "
+                f"spacing well below the size of the geometry"
+            )
         names = [b.name for b in builder.bodies]
         if len(set(names)) != len(names):
             raise CaseError(f"bodies: the names {names!r} clash with the case's own bodies; choose others")
-        self.model, velocity = builder.finalize(device=self.device, precision=cfg.numerics.precision)
+        try:
+            self.model, velocity = builder.finalize(device=self.device, precision=cfg.numerics.precision)
+        except ValueError as e:  # e.g. a body or load that selects no particle
+            raise CaseError(str(e)) from None
         self.options = solver_options(cfg)
         self.dt = stable_time_step(self.model, self.options.cfl, float(np.abs(velocity).max(initial=0.0)))
+        if not (math.isfinite(self.dt) and self.dt > 0 and cfg.time.end_time / self.dt < 2**62):
+            raise CaseError(f"the time step is {self.dt!r} s for an end time of {cfg.time.end_time!r} s: check "
+                            f"material.youngs_modulus, material.density and numerics.spacing")
         self.solver = Solver(self.model, self.options, self.dt)
         first = self.model.state(velocity)
         self.state = self.solver.prime(first, self.model.state())
@@ -90,6 +109,37 @@ class Simulation:
             self.solver.step(self.state, self.spare)
             self.state, self.spare = self.spare, self.state
         self.step_count += steps
+
+    def checkpoint_arrays(self) -> dict:
+        """Everything that carries over between steps (see :mod:`icesph.io.checkpoint`)."""
+        out = {f"state_{k}": v for k, v in self.state.to_numpy().items()}
+        sv, nb = self.solver, self.solver.neighbors
+        for name, arr in (("correction", sv.correction), ("art_stress", sv.art_stress),
+                          ("body_impulse", sv.body_impulse), ("nbr_count", nb.count), ("nbr_index", nb.index),
+                          ("nbr_x_ref", nb.x_ref)):
+            out[name] = arr.numpy()
+        return out
+
+    def checkpoint_meta(self) -> dict:
+        return {"step": self.step_count, "dt": self.dt, "last_sample_time": self.diagnostics._last_time,
+                "particles": self.model.particle_count}
+
+    def restore(self, arrays: dict, meta: dict) -> None:
+        """Continue from a checkpoint of the same case (same particles and time step)."""
+        if int(meta["particles"]) != self.model.particle_count or float(meta["dt"]) != self.dt:
+            raise OutputError(
+                f"the checkpoint does not belong to this case: {int(meta['particles'])} particles and "
+                f"dt = {float(meta['dt'])!r} s, the case has {self.model.particle_count} and {self.dt!r} s"
+            )
+        for name in self.state.FIELDS:
+            getattr(self.state, name).assign(arrays[f"state_{name}"])
+        sv, nb = self.solver, self.solver.neighbors
+        for name, arr in (("correction", sv.correction), ("art_stress", sv.art_stress),
+                          ("body_impulse", sv.body_impulse), ("nbr_count", nb.count), ("nbr_index", nb.index),
+                          ("nbr_x_ref", nb.x_ref)):
+            arr.assign(arrays[name])
+        self.step_count = int(meta["step"])
+        self.diagnostics._last_time = float(meta["last_sample_time"])
 
     def material_fields(self, arrays: dict) -> dict:
         """Per-particle material state for snapshots beyond stress and plastic strain (the cohesion)."""
@@ -158,12 +208,61 @@ def _progress(total_steps: int, enabled: bool):
     )
 
 
+def _truncate_timeseries(path: Path, last_step: int) -> None:
+    """Keep the header and the complete rows up to ``last_step``: the rows a killed run wrote after its
+    last checkpoint will be written again by the resumed run."""
+    text = path.read_text()
+    lines = text.split("\n")
+    complete = lines[:-1]  # the last element is "" after a final newline, or a partial row
+    header, rows = complete[0], complete[1:]
+    step_col = header.split(",").index("step")
+    kept = [r for r in rows if r and int(r.split(",")[step_col]) <= last_step]
+    atomic_write_text(path, "\n".join([header] + kept) + "\n")
+
+
+class _Signals:
+    """Turn Ctrl-C and SIGTERM into a flag the run loop checks between chunks of steps."""
+
+    def __init__(self):
+        self.caught: str | None = None
+        self._old = {}
+
+    def __enter__(self):
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._old[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def _handle(self, signum, frame):
+        import signal
+
+        self.caught = signal.Signals(signum).name
+
+    def __exit__(self, *exc):
+        import signal
+
+        for sig, handler in self._old.items():
+            signal.signal(sig, handler)
+        return False
+
+
 def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool = False,
-             progress: bool | None = None, plots: bool = True, log=print) -> RunResult:
-    """Run ``cfg`` into ``out_dir``. Raises OutputError before any work if the folder cannot be used,
-    and InstabilityError (after writing everything so far and a last snapshot) if the run blows up."""
+             progress: bool | None = None, plots: bool = True, log=print, resume: bool = False) -> RunResult:
+    """Run ``cfg`` into ``out_dir``, or with ``resume`` continue the run there from its checkpoint.
+
+    Raises OutputError before any work if the folder cannot be used (or, when resuming, holds no
+    checkpoint), InstabilityError (after writing everything so far and a last snapshot) if the run blows
+    up, and RunInterrupted after Ctrl-C or SIGTERM, once a checkpoint is written."""
     out_dir = Path(out_dir)
-    prepare_output_dir(out_dir, overwrite)
+    if resume:
+        if not (out_dir / CHECKPOINT).is_file():
+            raise OutputError(f"{out_dir} holds no {CHECKPOINT} to resume from")
+        ckpt_arrays, ckpt_meta = read_checkpoint(out_dir / CHECKPOINT)
+    else:
+        prepare_output_dir(out_dir, overwrite)
     sim = Simulation(cfg, device)
     model, dt = sim.model, sim.dt
     t_cfg = cfg.time
@@ -171,17 +270,27 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     out_every = max(1, int(round(t_cfg.output_interval / dt)))
     snap_every = max(out_every, int(round(t_cfg.snapshot_interval / dt / out_every)) * out_every)
     check_every = max(1, min(t_cfg.check_interval_steps, out_every))
+    ckpt_every = t_cfg.checkpoint_interval_steps
 
-    atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))
     summary = {
         "status": "running", "case": cfg.case.name, "icesph_version": __version__, "device": sim.device,
         "precision": cfg.numerics.precision, "particles": model.particle_count,
         "solid_particles": model.solid_count, "dt": dt, "steps": 0, "end_time": t_cfg.end_time,
     }
-    atomic_write_json(out_dir / "summary.json", summary)
     columns = ["time", "step", "dt"] + sim.diagnostics.columns()
-    ts = TimeSeriesWriter(out_dir / "timeseries.csv", columns)
     snaps = SnapshotWriter(out_dir, model.host["x0"], model.host["body"])
+    try:
+        if resume:
+            sim.restore(ckpt_arrays, ckpt_meta)
+            _truncate_timeseries(out_dir / "timeseries.csv", sim.step_count)
+            snaps.adopt_existing(sim.step_count)
+            summary["resumed_from_step"] = sim.step_count
+        else:
+            atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))
+        atomic_write_json(out_dir / "summary.json", summary)
+        ts = TimeSeriesWriter(out_dir / "timeseries.csv", columns, append=resume)
+    except OSError as e:
+        raise OutputError(f"cannot write to {out_dir}: {e.strerror or e}") from None
 
     def record(snapshot: bool):
         row = {"time": sim.time, "step": sim.step_count, "dt": dt, **sim.diagnostics.sample(sim.state, sim.time)}
@@ -190,16 +299,23 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
             arrays = sim.state.to_numpy()
             snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))
 
+    def checkpoint():
+        write_checkpoint(out_dir, sim.checkpoint_arrays(), sim.checkpoint_meta())
+
     if progress is None:
         progress = sys.stderr.isatty()
+    verb = f"resuming at step {sim.step_count} (t = {sim.time:.6g} s)" if resume else "starting"
     log(f"icesph {__version__}: case {cfg.case.name!r}, {model.particle_count} particles "
-        f"({model.solid_count} solid), dt = {dt:.4g} s, {total} steps, device {sim.device}")
-    record(snapshot=True)
+        f"({model.solid_count} solid), dt = {dt:.4g} s, {total} steps, device {sim.device}; {verb}")
     wall0 = _time.perf_counter()
+    start_step = sim.step_count
+    last_ckpt_step, last_ckpt_wall = sim.step_count, wall0
     status = "completed"
     try:
-        with _progress(total, progress) as bar:
-            task = bar.add_task("run", total=total, t=0.0, rate=0.0)
+        with _Signals() as signals, _progress(total, progress) as bar:
+            if not resume:
+                record(snapshot=True)
+            task = bar.add_task("run", total=total, t=sim.time, rate=0.0, completed=sim.step_count)
             while sim.step_count < total:
                 k = sim.step_count
                 n = min(check_every - k % check_every, out_every - k % out_every, total - k)
@@ -215,20 +331,41 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
                     )
                 if sim.step_count % out_every == 0 or sim.step_count == total:
                     record(snapshot=sim.step_count % snap_every == 0 or sim.step_count == total)
+                    now = _time.perf_counter()
+                    if sim.step_count < total and (
+                        (ckpt_every and sim.step_count - last_ckpt_step >= ckpt_every)
+                        or now - last_ckpt_wall >= t_cfg.checkpoint_wall_seconds
+                    ):
+                        checkpoint()
+                        last_ckpt_step, last_ckpt_wall = sim.step_count, now
+                if signals.caught and sim.step_count < total:
+                    checkpoint()
+                    status = "interrupted"
+                    raise RunInterrupted(
+                        f"{signals.caught} at step {sim.step_count} (t = {sim.time:.6g} s): checkpoint written; "
+                        f"resume with: icesph run --resume {out_dir}"
+                    )
                 wall = _time.perf_counter() - wall0
                 bar.update(task, completed=sim.step_count, t=sim.time,
-                           rate=model.particle_count * sim.step_count / max(wall, 1e-9))
-    except KeyboardInterrupt:
-        status = "interrupted"
-        raise
+                           rate=model.particle_count * (sim.step_count - start_step) / max(wall, 1e-9))
+            checkpoint()  # the end state: `--resume DIR --end-time T` extends a finished run
+    except OSError as e:
+        status = "failed"
+        raise OutputError(
+            f"writing the output in {out_dir} failed at step {sim.step_count} (t = {sim.time:.6g} s): "
+            f"{e.strerror or e}. What was written before is intact; the last checkpoint (if any) can be resumed."
+        ) from None
     finally:
         wall = _time.perf_counter() - wall0
         ts.close()
         summary.update(
             status=status, steps=sim.step_count, simulated_time=sim.time, wall_seconds=wall,
-            particle_steps_per_second=model.particle_count * sim.step_count / max(wall, 1e-9),
+            particle_steps_per_second=model.particle_count * (sim.step_count - start_step) / max(wall, 1e-9),
         )
-        atomic_write_json(out_dir / "summary.json", summary)
+        try:
+            atomic_write_json(out_dir / "summary.json", summary)
+        except OSError:
+            pass  # the disk is full: the error being raised says so
     series = read_timeseries(out_dir / "timeseries.csv")
     if plots:
         plot_run(out_dir, series, sim.build.probes, sim.build.reference, sim.build.reference_label)

@@ -93,7 +93,10 @@ class Polygon:
 
 
 def _rings(disc: Disc, spacing: float, dim: int, layers: int) -> np.ndarray:
+    from ..builder import check_count
+
     c = np.asarray(disc.center, float)
+    check_count([int(2 * np.pi * disc.radius / spacing) + 1, layers], spacing)
     pts = []
     for k in range(layers):
         r = disc.radius - (k + 0.5) * spacing
@@ -118,12 +121,12 @@ def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
     disc, lattice points for the other shapes."""
     if isinstance(shape, Disc):
         return _rings(shape, spacing, dim, layers)
+    from ..builder import check_count
+
     lo, hi = shape.bounds(dim)
-    axes = []
-    for d in range(dim):
-        k0 = int(np.floor(lo[d] / spacing - 0.5)) - 1
-        k1 = int(np.ceil(hi[d] / spacing - 0.5)) + 1
-        axes.append((np.arange(k0, k1 + 1) + 0.5) * spacing)
+    ranges = [(int(np.floor(lo[d] / spacing - 0.5)) - 1, int(np.ceil(hi[d] / spacing - 0.5)) + 1) for d in range(dim)]
+    check_count([k1 - k0 + 1 for k0, k1 in ranges], spacing)
+    axes = [(np.arange(k0, k1 + 1) + 0.5) * spacing for k0, k1 in ranges]
     if dim == 2:
         axes.append(np.zeros(1))
     grid = np.meshgrid(*axes, indexing="ij")

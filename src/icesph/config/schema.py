@@ -26,8 +26,8 @@ class Case(Strict):
 
 class ElasticMaterial(Strict):
     model: Literal["elastic"]
-    density: float = Field(gt=0, description="reference density rho0 [kg/m^3]")
-    youngs_modulus: float = Field(gt=0, description="Young's modulus E [Pa]")
+    density: float = Field(gt=0, le=1.0e5, description="reference density rho0 [kg/m^3]")
+    youngs_modulus: float = Field(gt=0, le=1.0e13, description="Young's modulus E [Pa]")
     poisson_ratio: float = Field(gt=-1.0, lt=0.5, description="Poisson's ratio nu [-], in (-1, 0.5)")
 
 
@@ -35,10 +35,10 @@ class DruckerPragerMaterial(Strict):
     """Drucker-Prager ice with cohesion softening (paper Table 1; :mod:`icesph.materials.drucker_prager`)."""
 
     model: Literal["drucker-prager"]
-    density: float = Field(gt=0, description="reference density rho0 [kg/m^3]")
-    youngs_modulus: float = Field(gt=0, description="Young's modulus E [Pa]")
+    density: float = Field(gt=0, le=1.0e5, description="reference density rho0 [kg/m^3]")
+    youngs_modulus: float = Field(gt=0, le=1.0e13, description="Young's modulus E [Pa]")
     poisson_ratio: float = Field(gt=-1.0, lt=0.5, description="Poisson's ratio nu [-], in (-1, 0.5)")
-    cohesion: float = Field(gt=0, description="initial cohesion c0 [Pa]")
+    cohesion: float = Field(gt=0, le=1.0e11, description="initial cohesion c0 [Pa]")
     friction_angle_deg: float = Field(gt=0, lt=90, description="friction angle phi [deg], in (0, 90)")
     dilatancy_angle_deg: float | None = Field(
         None, gt=0, description="dilatancy angle psi [deg], in (0, phi]; default phi / 3 (the paper's)"
@@ -118,7 +118,7 @@ class BodyConfig(Strict):
 
 
 class Numerics(Strict):
-    spacing: float = Field(gt=0, description="initial particle spacing dx [m]")
+    spacing: float = Field(gt=0, le=1.0e3, description="initial particle spacing dx [m]")
     h_over_dx: float = Field(1.3, ge=0.8, le=3.0, description="smoothing length over spacing [-]")
     cfl: float = Field(0.3, gt=0, le=1.0, description="Courant number on the P-wave speed [-]")
     precision: Literal["float64", "float32"] = "float64"
@@ -143,6 +143,12 @@ class Time(Strict):
     output_interval: float = Field(gt=0, description="time between rows of timeseries.csv [s]")
     snapshot_interval: float = Field(gt=0, description="time between particle snapshots [s]")
     check_interval_steps: int = Field(50, ge=1, description="steps between instability checks [-]")
+    checkpoint_interval_steps: int = Field(
+        0, ge=0, description="steps between checkpoints [-] (0: by wall time only)"
+    )
+    checkpoint_wall_seconds: float = Field(
+        600.0, gt=0, description="wall time between checkpoints [s]; also written on Ctrl-C and SIGTERM"
+    )
 
 
 class Physics(Strict):

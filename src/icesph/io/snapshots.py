@@ -38,6 +38,23 @@ class SnapshotWriter:
         self.body = body
         self.entries: list[tuple[float, str, list[tuple[str, str, int]]]] = []
 
+    def adopt_existing(self, last_step: int) -> None:
+        """For a resumed run: drop the snapshots written after ``last_step`` (the resumed run writes them
+        again) and any temporary leftovers of a killed write, and index the rest."""
+        for f in self.folder.glob(".snap_*"):
+            f.unlink()
+        self.entries = []
+        for f in sorted(self.folder.glob("snap_*.h5")):
+            step = int(f.stem.split("_")[1])
+            if step > last_step:
+                f.unlink()
+                continue
+            with h5py.File(f, "r") as h:
+                layout = [(k, h[k].dtype.kind, 1 if h[k].ndim == 1 else h[k].shape[1])
+                          for k in h.keys() if k not in ("position", "connectivity")]
+                self.entries.append((float(h.attrs["time"]), f.name, layout))
+        self._write_xdmf(len(self.body))
+
     def write(self, step: int, time: float, state: dict[str, np.ndarray], extra: dict[str, np.ndarray] | None = None):
         name = f"snap_{step:09d}.h5"
         path = self.folder / name

@@ -16,12 +16,19 @@ __all__ = ["TimeSeriesWriter", "read_timeseries"]
 
 
 class TimeSeriesWriter:
-    def __init__(self, path: str | Path, columns: list[str]):
+    def __init__(self, path: str | Path, columns: list[str], append: bool = False):
         self.path = Path(path)
         self.columns = columns
-        self._file = open(self.path, "w", buffering=1)
-        self._file.write(",".join(columns) + "\n")
-        self._file.flush()
+        if append:
+            with open(self.path) as f:
+                header = f.readline().rstrip("\n").split(",")
+            if header != columns:
+                raise ValueError(f"{self.path}: its columns {header} are not this run's {columns}")
+            self._file = open(self.path, "a", buffering=1)
+        else:
+            self._file = open(self.path, "w", buffering=1)
+            self._file.write(",".join(columns) + "\n")
+            self._file.flush()
 
     def write(self, row: dict) -> None:
         line = ",".join(repr(float(row[c])) if c not in ("step",) else str(int(row[c])) for c in self.columns)

@@ -30,8 +30,8 @@ __all__ = ["Setup", "build", "check", "QUICK"]
 
 class Setup(Strict):
     kind: Literal["cantilever"]
-    length: float = Field(gt=0, description="free length L [m]")
-    thickness: float = Field(gt=0, description="thickness H [m]")
+    length: float = Field(gt=1.0e-4, le=1.0e4, description="free length L [m]")
+    thickness: float = Field(gt=1.0e-4, le=1.0e4, description="thickness H [m]")
     clamp_layers: int = Field(4, ge=3, le=16, description="particle layers of the clamped root [-]")
     tip_load: float = Field(description="tip load P, positive upward [N] (per metre in 2D)")
     load_duration: float = Field(ge=0, description="the load acts for 0 <= t <= load_duration [s]")

@@ -33,8 +33,8 @@ KL = 1.875
 
 class Setup(Strict):
     kind: Literal["oscillating-plate"]
-    length: float = Field(gt=0, description="free length L [m]")
-    thickness: float = Field(gt=0, description="thickness H [m]")
+    length: float = Field(gt=1.0e-4, le=1.0e4, description="free length L [m]")
+    thickness: float = Field(gt=1.0e-4, le=1.0e4, description="thickness H [m]")
     clamp_layers: int = Field(4, ge=3, le=16, description="particle layers of the clamped root [-]")
     velocity_fraction: float = Field(gt=0, lt=1, description="V_f, tip speed over c0 [-]")
 

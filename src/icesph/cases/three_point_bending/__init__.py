@@ -53,10 +53,10 @@ QUICK = [
 
 class Setup(Strict):
     kind: Literal["three-point-bending"]
-    length: float = Field(gt=0, description="beam length L [m]")
-    thickness: float = Field(gt=0, description="beam thickness H [m]")
-    span: float = Field(gt=0, description="distance S between the lower bearings [m]")
-    bearing_radius: float = Field(gt=0, description="radius of the bearings [m]")
+    length: float = Field(gt=1.0e-4, le=1.0e4, description="beam length L [m]")
+    thickness: float = Field(gt=1.0e-4, le=1.0e4, description="beam thickness H [m]")
+    span: float = Field(gt=1.0e-4, le=1.0e4, description="distance S between the lower bearings [m]")
+    bearing_radius: float = Field(gt=1.0e-4, le=1.0e4, description="radius of the bearings [m]")
     bearing_layers: int = Field(3, ge=2, le=16, description="particle layers of each bearing [-]")
     load_speed: float = Field(gt=0, description="downward speed of the upper bearing [m/s]")
     ramp_time: float = Field(0.0, ge=0, description="the speed ramps up linearly over this time [s]")

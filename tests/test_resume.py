@@ -1,0 +1,136 @@
+"""Runs that survive interruption: checkpoints, resume after SIGKILL and SIGTERM, failing disks and folders."""
+
+import errno
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from icesph.config import load_case
+from icesph.errors import OutputError
+from icesph.io.timeseries import TimeSeriesWriter
+from icesph.run import run_case
+
+ARGS = ["run", "cantilever", "--quick", "--end-time", "0.3", "--set", "time.checkpoint_interval_steps=500"]
+
+
+def _icesph(*args, **kw):
+    return subprocess.Popen([sys.executable, "-m", "icesph.cli", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _rows(out: Path) -> int:
+    try:
+        return (out / "timeseries.csv").read_text().count("\n")
+    except FileNotFoundError:
+        return 0
+
+
+def _snapshots(out: Path) -> dict:
+    data = {}
+    for f in sorted((out / "snapshots").glob("snap_*.h5")):
+        with h5py.File(f) as h:
+            data[f.name] = {k: h[k][...] for k in h.keys()}
+    return data
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ref") / "run"
+    p = _icesph(*ARGS, "--out", str(out))
+    assert p.wait(timeout=300) == 0, p.stderr.read()
+    return out
+
+
+@pytest.mark.parametrize("sig,at_rows", [(signal.SIGKILL, 30), (signal.SIGKILL, 95), (signal.SIGTERM, 60)])
+def test_killed_and_resumed_run_is_identical(reference, tmp_path, sig, at_rows):
+    # Kill the run at a few moments (SIGKILL: no chance to clean up; SIGTERM: writes a checkpoint and says
+    # how to resume), resume it, and compare with the uninterrupted run: the time series text and every
+    # snapshot array must be identical bit for bit on the CPU (each row is written once: no duplicated or
+    # missing rows).
+    out = tmp_path / "run"
+    p = _icesph(*ARGS, "--out", str(out))
+    deadline = time.monotonic() + 300
+    while _rows(out) < at_rows and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert p.poll() is None, "the run ended before it could be killed"
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=120)
+    if sig == signal.SIGTERM:
+        assert p.returncode == 130 and f"icesph run --resume {out}" in err, err
+    else:
+        assert p.returncode == -signal.SIGKILL
+    r = _icesph("run", "--resume", str(out))
+    _, err = r.communicate(timeout=300)
+    assert r.returncode == 0, err
+    assert (out / "timeseries.csv").read_text() == (reference / "timeseries.csv").read_text()
+    a, b = _snapshots(reference), _snapshots(out)
+    assert list(a) == list(b)
+    for name in a:
+        for key in a[name]:
+            assert np.array_equal(a[name][key], b[name][key]), (name, key)
+    assert not list((out / "snapshots").glob(".*")), "temporary leftovers"
+
+
+def test_resume_needs_a_checkpoint(tmp_path):
+    cfg = load_case("cantilever", ["time.end_time=0.0"])
+    with pytest.raises(OutputError, match="no checkpoint.npz"):
+        run_case(cfg, tmp_path / "empty", resume=True, plots=False, log=lambda *a: None)
+
+
+def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeypatch):
+    # No size-limited filesystem can be mounted without privileges in CI, so the disk fills up by
+    # injection: the 20th row of the time series fails with ENOSPC.
+    original = TimeSeriesWriter.write
+    count = {"n": 0}
+
+    def failing(self, row):
+        count["n"] += 1
+        if count["n"] >= 20:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        original(self, row)
+
+    monkeypatch.setattr(TimeSeriesWriter, "write", failing)
+    cfg = load_case("cantilever", ["numerics.spacing=0.05", "time.end_time=0.1"])
+    out = tmp_path / "run"
+    with pytest.raises(OutputError, match="No space left on device") as e:
+        run_case(cfg, out, plots=False, log=lambda *a: None)
+    assert "failed at step" in str(e.value)
+    text = (out / "timeseries.csv").read_text()
+    assert text.endswith("\n") and text.count("\n") == 20  # header + 19 whole rows, none cut
+    assert '"status": "failed"' in (out / "summary.json").read_text()
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_unwritable_folder_stops_before_any_work(tmp_path):
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o500)
+    try:
+        with pytest.raises(OutputError, match="not writable"):
+            run_case(load_case("cantilever"), folder / "run", plots=False, log=lambda *a: None)
+    finally:
+        folder.chmod(0o700)
+
+
+def test_unwritable_folder_by_injection(tmp_path, monkeypatch):
+    # Where the tests run as root (a container), permissions do not stop writes: inject EACCES instead.
+    import icesph.run as run_module
+
+    real_mkdir = Path.mkdir
+
+    def deny(self, *a, **kw):
+        if self.name == "run":
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(self))
+        return real_mkdir(self, *a, **kw)
+
+    monkeypatch.setattr(Path, "mkdir", deny)
+    with pytest.raises(OutputError, match="not writable: Permission denied"):
+        run_module.run_case(load_case("cantilever"), tmp_path / "run", plots=False, log=lambda *a: None)

@@ -282,6 +282,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     try:
         if resume:
             sim.restore(ckpt_arrays, ckpt_meta)
+            atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))  # e.g. a new end time
             _truncate_timeseries(out_dir / "timeseries.csv", sim.step_count)
             snaps.adopt_existing(sim.step_count)
             summary["resumed_from_step"] = sim.step_count

@@ -19,6 +19,7 @@ import functools
 import warp as wp
 
 from ..sph.kernel_function import cubic_spline
+from ..sph.pair import pair_terms
 from ..sph.params import sph_params_type
 from ..types import mat_type, vec_type
 
@@ -30,6 +31,7 @@ def body_impulse_kernel(F, kernel_correction: bool):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
+    own_term, pair_tensor = pair_terms(F, kernel_correction)
 
     @wp.kernel(module="unique")
     def body_impulse(
@@ -51,9 +53,7 @@ def body_impulse_kernel(F, kernel_correction: bool):
         i = wp.tid() + tid_offset
         xi = x[i]
         rhoi = rho[i]
-        si = sigma[i] / (rhoi * rhoi)
-        if wp.static(kernel_correction):
-            si = si * correction[i]
+        si = own_term(sigma[i], rhoi, correction[i])
         ri = art_stress[i]
         ni = normal[i]
         frictionless = wp.dot(ni, ni) > F(0.0)
@@ -69,17 +69,7 @@ def body_impulse_kernel(F, kernel_correction: bool):
             r = wp.sqrt(r2)
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
-            rhoj = rho[j]
-            sj = sigma[j] / (rhoj * rhoj)
-            if wp.static(kernel_correction):
-                sj = sj * correction[j]
-            t = si + sj
-            if p.stress_eps > F(0.0):
-                f = w * p.inv_w_dx
-                fn = F(1.0)
-                for _ in range(p.stress_n):
-                    fn = fn * f
-                t = t + fn * (ri + art_stress[j])
+            t = pair_tensor(si, ri, sigma[j], rho[j], correction[j], art_stress[j], w, p)
             fij = mass[j] * (t * gradw)
             if frictionless:
                 # the same projection as the momentum pass gives the ice (-ni: the push on the body)

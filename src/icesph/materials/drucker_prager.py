@@ -283,18 +283,12 @@ def drucker_prager_device(F):
 
     @wp.func
     def update(sigma: M, eps_p: F, grad_v: M, dt: F, mp: Params):
-        d = obj.sym(grad_v)
-        tr = wp.trace(d)
-        eye = wp.identity(n=3, dtype=F)
-        rate = F(2.0) * mp.shear_modulus * (d - tr / F(3.0) * eye) + mp.bulk_modulus * tr * eye
-        trial = sigma + dt * (rate + obj.jaumann_spin_term(sigma, grad_v))
+        trial = obj.hooke_trial(sigma, grad_v, dt, mp.shear_modulus, mp.bulk_modulus)
         return return_map(trial, eps_p, mp)
 
     @wp.func
     def energy_density(sigma: M, mp: Params) -> F:
-        tr = wp.trace(sigma)
-        s = sigma - tr / F(3.0) * wp.identity(n=3, dtype=F)
-        return wp.ddot(s, s) / (F(4.0) * mp.shear_modulus) + tr * tr / (F(18.0) * mp.bulk_modulus)
+        return obj.elastic_energy(sigma, mp.shear_modulus, mp.bulk_modulus)
 
     return DeviceFunctions(
         Params=Params, update=update, energy_density=energy_density, return_map=return_map,

@@ -89,16 +89,10 @@ def elastic_device(F):
 
     @wp.func
     def update(sigma: M, eps_p: F, grad_v: M, dt: F, p: Params):
-        d = obj.sym(grad_v)
-        tr = wp.trace(d)
-        eye = wp.identity(n=3, dtype=F)
-        rate = F(2.0) * p.shear_modulus * (d - tr / F(3.0) * eye) + p.bulk_modulus * tr * eye
-        return sigma + dt * (rate + obj.jaumann_spin_term(sigma, grad_v)), eps_p
+        return obj.hooke_trial(sigma, grad_v, dt, p.shear_modulus, p.bulk_modulus), eps_p
 
     @wp.func
     def energy_density(sigma: M, p: Params) -> F:
-        tr = wp.trace(sigma)
-        s = sigma - tr / F(3.0) * wp.identity(n=3, dtype=F)
-        return wp.ddot(s, s) / (F(4.0) * p.shear_modulus) + tr * tr / (F(18.0) * p.bulk_modulus)
+        return obj.elastic_energy(sigma, p.shear_modulus, p.bulk_modulus)
 
     return DeviceFunctions(Params=Params, update=update, energy_density=energy_density)

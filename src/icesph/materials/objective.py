@@ -34,4 +34,21 @@ def objective_helpers(F):
         omega = skew(grad_v)
         return omega * sigma - sigma * omega
 
-    return DeviceFunctions(sym=sym, skew=skew, jaumann_spin_term=jaumann_spin_term)
+    @wp.func
+    def hooke_trial(sigma: M, grad_v: M, dt: F, shear_modulus: F, bulk_modulus: F) -> M:
+        """sigma + dt (Hooke(D) + Omega sigma - sigma Omega): the elastic (trial) stress after one step."""
+        d = sym(grad_v)
+        tr = wp.trace(d)
+        eye = wp.identity(n=3, dtype=F)
+        rate = F(2.0) * shear_modulus * (d - tr / F(3.0) * eye) + bulk_modulus * tr * eye
+        return sigma + dt * (rate + jaumann_spin_term(sigma, grad_v))
+
+    @wp.func
+    def elastic_energy(sigma: M, shear_modulus: F, bulk_modulus: F) -> F:
+        """Stored elastic energy per volume, s:s / 4G + tr(sigma)^2 / 18K [J/m^3]."""
+        tr = wp.trace(sigma)
+        s = sigma - tr / F(3.0) * wp.identity(n=3, dtype=F)
+        return wp.ddot(s, s) / (F(4.0) * shear_modulus) + tr * tr / (F(18.0) * bulk_modulus)
+
+    return DeviceFunctions(sym=sym, skew=skew, jaumann_spin_term=jaumann_spin_term, hooke_trial=hooke_trial,
+                           elastic_energy=elastic_energy)

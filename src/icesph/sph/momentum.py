@@ -28,6 +28,7 @@ import warp as wp
 
 from ..types import mat_type, vec_type
 from .kernel_function import cubic_spline
+from .pair import pair_terms
 from .params import sph_params_type
 
 __all__ = ["momentum_kernel"]
@@ -38,6 +39,7 @@ def momentum_kernel(F, kernel_correction: bool):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
+    own_term, pair_tensor = pair_terms(F, kernel_correction)
 
     @wp.kernel(module="unique")
     def momentum(
@@ -72,11 +74,8 @@ def momentum_kernel(F, kernel_correction: bool):
         xi = x[i]
         vi = v[i] + half_dt * a[i]
         rhoi = rho[i]
-        si = sigma[i] / (rhoi * rhoi)
-        if wp.static(kernel_correction):
-            si = si * correction[i]
+        si = own_term(sigma[i], rhoi, correction[i])
         ri = art_stress[i]
-        use_art = p.stress_eps > F(0.0)
         acc = V()
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
@@ -88,16 +87,7 @@ def momentum_kernel(F, kernel_correction: bool):
             w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
             rhoj = rho[j]
-            sj = sigma[j] / (rhoj * rhoj)
-            if wp.static(kernel_correction):
-                sj = sj * correction[j]
-            t = si + sj
-            if use_art:
-                f = w * p.inv_w_dx
-                fn = F(1.0)
-                for _ in range(p.stress_n):
-                    fn = fn * f
-                t = t + fn * (ri + art_stress[j])
+            t = pair_tensor(si, ri, sigma[j], rhoj, correction[j], art_stress[j], w, p)
             fij = mass[j] * (t * gradw)
             if j >= solid_count:
                 nj = normal[j]

@@ -41,6 +41,7 @@ import warp as wp
 
 from ..types import mat_type, vec_type
 from .kernel_function import cubic_spline
+from .pair import pair_terms
 from .params import sph_params_type
 
 __all__ = ["rates_kernel", "GRADIENTS"]
@@ -55,6 +56,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
+    own_term, pair_tensor = pair_terms(F, kernel_correction)
     use_sfdi = gradient == "sfdi"
 
     @wp.kernel(module="unique")
@@ -122,15 +124,9 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
                     # pass, on the stresses it last used), the body moves the ice along its normal only,
                     # so sliding is no strain; where it would pull, the pair carries no force, so it
                     # strains nothing either (work and strain energy stay conjugate)
-                    rhoj = rho[j]
-                    f = kern.w(r, p.inv_h, p.kernel_norm) * p.inv_w_dx
-                    fn = F(1.0)
-                    for _ in range(p.stress_n):
-                        fn = fn * f
-                    si = sigma[i] / (rhoi * rhoi)
-                    if wp.static(kernel_correction):
-                        si = si * correction[i]
-                    t = si + sigma[j] / (rhoj * rhoj) + fn * (art_stress[i] + art_stress[j])
+                    si = own_term(sigma[i], rhoi, correction[i])
+                    t = pair_tensor(si, art_stress[i], sigma[j], rho[j], correction[j], art_stress[j],
+                                    kern.w(r, p.inv_h, p.kernel_norm), p)
                     push = wp.dot(t * (kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij), nj) >= F(0.0)
                     if push:
                         vj = vi - wp.dot(vi - vj, nj) * nj

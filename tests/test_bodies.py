@@ -40,7 +40,9 @@ def test_motion_history_moves_the_body_exactly():
     b.add_solid(lattice_box([0, 0, 0], [0.1, 0.1, 0], 0.01, 2))
     V, ramp = 0.5, 0.002
     body = Body(name="press", motion=((0.0, 0.0, 0.0, 0.0), (ramp, 0.0, -V, 0.0)))
-    b.add_body(body, shape_particles(Box((0, 0.2, 0), (0.1, 0.23, 0)), 0.01, 2, 3))
+    press = Box((0, 0.2, 0), (0.1, 0.23, 0))
+    x = shape_particles(press, 0.01, 2, 3)
+    b.add_body(body, x, shape_normals(press, x, 0.01, 2))
     model, v0 = b.finalize(device="cpu")
     dt = 1.0e-4
     solver = Solver(model, SolverOptions(), dt)
@@ -137,3 +139,10 @@ def test_contact_neither_makes_nor_destroys_energy():
     energy = row["strain_energy"] + row["kinetic_energy"]
     assert work > 0.2  # J per metre: the beam is really loaded (about 2.6 kN/m at the end)
     assert 0.9 <= energy / work <= 1.02, (energy, work)
+
+
+def test_frictionless_body_without_normals_is_refused():
+    mat = LinearElastic(density=1000.0, youngs_modulus=1e7, poisson_ratio=0.3)
+    b = ModelBuilder(dim=2, spacing=0.01, h_over_dx=1.3, material=mat)
+    with pytest.raises(ValueError, match="needs the surface normals"):
+        b.add_body(Body(name="wall"), lattice_box([0, 0, 0], [0.1, 0.03, 0], 0.01, 2))

@@ -23,7 +23,8 @@ def _cloud(dim, device, jitter=0.2, gradient="sfdi", bodies=False, correction=Tr
     x[:, :dim] += rng.uniform(-jitter, jitter, size=(len(x), dim)) * dx
     b.add_solid(x)
     if bodies:
-        b.add_body(Body(name="wall"), lattice_box([0, -0.04, 0], [0.1, 0.0, hi[2]], dx, dim))
+        # the plain Eq. 9 wall: this helper tests the interpolation itself, not the contact model
+        b.add_body(Body(name="wall", contact="paper"), lattice_box([0, -0.04, 0], [0.1, 0.0, hi[2]], dx, dim))
     model, v0 = b.finalize(device=device)
     solver = Solver(model, SolverOptions(velocity_gradient=gradient, kernel_correction=correction), dt=1e-6)
     return model, solver, x

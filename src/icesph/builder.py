@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import warp as wp
 
@@ -11,7 +13,7 @@ from .types import numpy_dtype, scalar_type, vec_type
 __all__ = ["ModelBuilder", "lattice_box", "TooManyParticles", "MAX_PARTICLES"]
 
 #: the largest particle count a case may ask for before any array is allocated (ICESPH_MAX_PARTICLES)
-MAX_PARTICLES = int(float(__import__("os").environ.get("ICESPH_MAX_PARTICLES", "5e7")))
+MAX_PARTICLES = int(float(os.environ.get("ICESPH_MAX_PARTICLES", "5e7")))
 
 
 class TooManyParticles(ValueError):
@@ -83,16 +85,18 @@ class ModelBuilder:
 
     def add_body(self, body: Body, positions: np.ndarray, normals: np.ndarray | None = None) -> int:
         """Add a wall or rigid body made of the dummy particles at ``positions``; returns its index.
-        ``normals``: outward unit surface normals at them (:func:`icesph.bodies.shape_normals`), used by
-        frictionless contact; estimated from the particle cloud if not given."""
-        from .bodies.shapes import cloud_normals
-
+        ``normals``: outward unit surface normals at them (:func:`icesph.bodies.shape_normals`), required for
+        a dummy body with frictionless contact."""
         index = len(self.bodies)
         positions = np.asarray(positions, dtype=float).reshape(-1, 3)
         if len(positions) == 0:
             raise ValueError(f"body {body.name!r} has no particles")
         if body.kind == "dummy" and body.contact == "frictionless":
-            n = cloud_normals(positions, self.spacing) if normals is None else np.asarray(normals, float).reshape(-1, 3)
+            if normals is None:
+                raise ValueError(f"body {body.name!r}: frictionless contact needs the surface normals of its particles")
+            n = np.asarray(normals, float).reshape(-1, 3)
+            if n.shape != positions.shape:
+                raise ValueError(f"body {body.name!r}: {len(n)} normals for {len(positions)} particles")
         else:
             n = np.zeros_like(positions)
         self._normals.append(n)

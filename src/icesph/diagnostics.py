@@ -77,7 +77,7 @@ class Diagnostics:
         self.model = model
         self.probes = probes
         self.body_impulse = body_impulse
-        self._last_time = 0.0
+        self.last_sample_time = 0.0
         self._body_of = model.host["body"][model.solid_count:]
         self.plastic = hasattr(model.material, "cohesion_at")
         F, dev = model.scalar, model.device
@@ -145,10 +145,10 @@ class Diagnostics:
             per_body = np.zeros((len(m.bodies), 3))
             np.add.at(per_body, self._body_of, self.body_impulse.numpy()[: len(self._body_of)].astype(np.float64))
 
-            elapsed = time - self._last_time
+            elapsed = time - self.last_sample_time
             force = per_body / elapsed if elapsed > 0 else np.zeros_like(per_body)
             self.body_impulse.zero_()
-            self._last_time = time
+            self.last_sample_time = time
             for b, body in enumerate(m.bodies):
                 u = body.displacement_at(time)
                 for a in range(dim):

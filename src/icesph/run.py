@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import sys
+import threading
 import time as _time
 from dataclasses import dataclass
 from pathlib import Path
@@ -113,15 +115,17 @@ class Simulation:
     def checkpoint_arrays(self) -> dict:
         """Everything that carries over between steps (see :mod:`icesph.io.checkpoint`)."""
         out = {f"state_{k}": v for k, v in self.state.to_numpy().items()}
-        sv, nb = self.solver, self.solver.neighbors
-        for name, arr in (("correction", sv.correction), ("art_stress", sv.art_stress),
-                          ("body_impulse", sv.body_impulse), ("nbr_count", nb.count), ("nbr_index", nb.index),
-                          ("nbr_x_ref", nb.x_ref)):
-            out[name] = arr.numpy()
+        out.update({name: arr.numpy() for name, arr in self._carried().items()})
         return out
 
+    def _carried(self) -> dict:
+        """The solver's arrays that one step leaves for the next (besides the State)."""
+        sv, nb = self.solver, self.solver.neighbors
+        return {"correction": sv.correction, "art_stress": sv.art_stress, "body_impulse": sv.body_impulse,
+                "nbr_count": nb.count, "nbr_index": nb.index, "nbr_x_ref": nb.x_ref}
+
     def checkpoint_meta(self) -> dict:
-        return {"step": self.step_count, "dt": self.dt, "last_sample_time": self.diagnostics._last_time,
+        return {"step": self.step_count, "dt": self.dt, "last_sample_time": self.diagnostics.last_sample_time,
                 "particles": self.model.particle_count}
 
     def restore(self, arrays: dict, meta: dict) -> None:
@@ -133,13 +137,10 @@ class Simulation:
             )
         for name in self.state.FIELDS:
             getattr(self.state, name).assign(arrays[f"state_{name}"])
-        sv, nb = self.solver, self.solver.neighbors
-        for name, arr in (("correction", sv.correction), ("art_stress", sv.art_stress),
-                          ("body_impulse", sv.body_impulse), ("nbr_count", nb.count), ("nbr_index", nb.index),
-                          ("nbr_x_ref", nb.x_ref)):
+        for name, arr in self._carried().items():
             arr.assign(arrays[name])
         self.step_count = int(meta["step"])
-        self.diagnostics._last_time = float(meta["last_sample_time"])
+        self.diagnostics.last_sample_time = float(meta["last_sample_time"])
 
     def material_fields(self, arrays: dict) -> dict:
         """Per-particle material state for snapshots beyond stress and plastic strain (the cohesion)."""
@@ -228,22 +229,15 @@ class _Signals:
         self._old = {}
 
     def __enter__(self):
-        import signal
-        import threading
-
         if threading.current_thread() is threading.main_thread():
             for sig in (signal.SIGINT, signal.SIGTERM):
                 self._old[sig] = signal.signal(sig, self._handle)
         return self
 
     def _handle(self, signum, frame):
-        import signal
-
         self.caught = signal.Signals(signum).name
 
     def __exit__(self, *exc):
-        import signal
-
         for sig, handler in self._old.items():
             signal.signal(sig, handler)
         return False

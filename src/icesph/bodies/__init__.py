@@ -7,9 +7,9 @@ by Eq. 9 (:mod:`icesph.boundaries.dummy`), and the ice force on them (Eq. 10) is
 
 from ..state import Body
 from .motion import body_motion_kernel
-from .shapes import Box, Disc, Polygon, cloud_normals, shape_normals, shape_particles
+from .shapes import Box, Disc, Polygon, shape_normals, shape_particles
 
-__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals", "cloud_normals", "body_motion_kernel",
+__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals", "body_motion_kernel",
            "shape_from_config", "add_bodies"]
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals", "cloud_normals"]
+__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals"]
 
 
 @dataclass(frozen=True)
@@ -151,16 +151,3 @@ def shape_normals(shape, x: np.ndarray, spacing: float, dim: int) -> np.ndarray:
     n[norm > 0] /= norm[norm > 0, None]
     return n
 
-
-def cloud_normals(x: np.ndarray, spacing: float) -> np.ndarray:
-    """Outward normals (k, 3) of a body given only by its particles: away from the centroid of each
-    particle's neighbours within 2.5 spacings (good in the outer layer, where the ice meets the body)."""
-    n = np.zeros_like(x)
-    for i in range(len(x)):
-        d = x - x[i]
-        near = np.einsum("kd,kd->k", d, d) < (2.5 * spacing) ** 2
-        v = -d[near].mean(axis=0)
-        length = np.linalg.norm(v)
-        if length > 1e-9 * spacing:
-            n[i] = v / length
-    return n

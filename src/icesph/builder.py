@@ -8,7 +8,7 @@ import numpy as np
 import warp as wp
 
 from .state import Body, Model
-from .types import numpy_dtype, scalar_type, vec_type
+from .types import mat_type, numpy_dtype, scalar_type, vec_type
 
 __all__ = ["ModelBuilder", "lattice_box", "TooManyParticles", "MAX_PARTICLES"]
 
@@ -63,6 +63,7 @@ class ModelBuilder:
         self.material = material
         self._solid: list[np.ndarray] = []
         self._solid_v: list[np.ndarray] = []
+        self._solid_stress: list[np.ndarray] = []
         self._dummy: list[np.ndarray] = []
         self._dummy_body: list[np.ndarray] = []
         self._normals: list[np.ndarray] = []
@@ -74,13 +75,20 @@ class ModelBuilder:
     def particle_volume(self) -> float:
         return self.spacing**self.dim
 
-    def add_solid(self, positions: np.ndarray, velocity: np.ndarray | None = None) -> slice:
-        """Add deformable-solid particles; returns their index range among the solid particles."""
+    def add_solid(self, positions: np.ndarray, velocity: np.ndarray | None = None,
+                  stress: np.ndarray | None = None) -> slice:
+        """Add deformable-solid particles, optionally with an initial velocity (3,) or (k, 3) [m/s] and an
+        initial stress (k, 3, 3) [Pa] (e.g. :func:`icesph.water.hydrostatic_stress`); returns their index
+        range among the solid particles."""
         start = sum(len(p) for p in self._solid)
         positions = np.asarray(positions, dtype=float).reshape(-1, 3)
         self._solid.append(positions)
         v = np.zeros_like(positions) if velocity is None else np.broadcast_to(velocity, positions.shape)
         self._solid_v.append(np.array(v, dtype=float))
+        sig = np.zeros((len(positions), 3, 3)) if stress is None else np.asarray(stress, dtype=float)
+        if sig.shape != (len(positions), 3, 3):
+            raise ValueError(f"initial stress of shape {sig.shape} for {len(positions)} particles")
+        self._solid_stress.append(sig)
         return slice(start, start + len(positions))
 
     def add_body(self, body: Body, positions: np.ndarray, normals: np.ndarray | None = None) -> int:
@@ -138,6 +146,8 @@ class ModelBuilder:
             if len(idx) == 0:
                 raise ValueError("a load selects no solid particles")
             load[idx] += force / mass[idx].sum()
+        stress0 = np.zeros((n, 3, 3))
+        stress0[:ns] = np.concatenate(self._solid_stress)
         velocity = np.zeros((n, 3))
         velocity[:ns] = np.concatenate(self._solid_v)
         body_v = np.array([b.velocity_at(0.0) for b in self.bodies] or [[0.0, 0.0, 0.0]], dtype=float)
@@ -160,6 +170,7 @@ class ModelBuilder:
             particle_mass=wp.array(mass.astype(dt), dtype=F, device=device),
             particle_x0=wp.array(x0.astype(dt), dtype=V, device=device),
             particle_rho0=wp.array(np.full(n, rho0, dtype=dt), dtype=F, device=device),
+            particle_stress0=wp.array(stress0.astype(dt), dtype=mat_type(F), device=device),
             particle_body=wp.array(body, dtype=wp.int32, device=device),
             particle_load=wp.array(load.astype(dt), dtype=V, device=device),
             particle_normal=wp.array(normals.astype(dt), dtype=V, device=device),

@@ -34,6 +34,7 @@ from .io.plots import plot_run
 from .io.snapshots import SnapshotWriter
 from .io.timeseries import TimeSeriesWriter, read_timeseries
 from .materials import material_from_config
+from .water import Water
 
 __all__ = ["Simulation", "RunResult", "RunInterrupted", "run_case", "prepare_output_dir"]
 
@@ -53,8 +54,16 @@ def solver_options(cfg) -> SolverOptions:
         cfl=n.cfl, visc_alpha=n.viscosity_alpha, visc_beta=n.viscosity_beta,
         stress_eps=n.artificial_stress_epsilon, stress_n=n.artificial_stress_exponent, xsph_eps=n.xsph_epsilon,
         velocity_gradient=n.velocity_gradient, gravity=tuple(cfg.physics.gravity),
-        kernel_correction=n.kernel_correction, neighbor_skin=n.neighbor_skin,
+        kernel_correction=n.kernel_correction, neighbor_skin=n.neighbor_skin, water=water_from_config(cfg.water),
     )
+
+
+def water_from_config(w):
+    """The :class:`~icesph.water.Water` of a validated ``[water]`` table (None without one)."""
+    if w is None:
+        return None
+    return Water(level=w.level, density=w.density, drag_linear=w.drag_linear, drag_quadratic=w.drag_quadratic,
+                 current=tuple(w.current))
 
 
 class Simulation:

@@ -84,7 +84,8 @@ class Model:
 
     dim: 2 (plane strain, per metre of depth) or 3; spacing: initial particle spacing dx [m];
     smoothing_length: h [m]; particle_mass [kg] (per metre in 2D), shape (n,); particle_x0: reference
-    positions [m], (n, 3); particle_rho0: reference density [kg/m^3], (n,); particle_body: -1 for the
+    positions [m], (n, 3); particle_rho0: reference density [kg/m^3], (n,); particle_stress0: initial stress
+    [Pa], (n, 3, 3) (zero unless the case starts from a prestressed state); particle_body: -1 for the
     deformable solid, else the body index, (n,); particle_load: external load as an acceleration [m/s^2]
     acting while ``load_window`` holds, (n, 3); particle_normal: the outward surface normal of a body particle
     with frictionless contact, zero elsewhere, (n, 3); body_velocity: the bodies' velocities in the current step [m/s],
@@ -104,6 +105,7 @@ class Model:
     particle_mass: wp.array
     particle_x0: wp.array
     particle_rho0: wp.array
+    particle_stress0: wp.array
     particle_body: wp.array
     particle_load: wp.array
     particle_normal: wp.array
@@ -123,12 +125,13 @@ class Model:
         return self.particle_count - self.strained_count
 
     def state(self, velocity: np.ndarray | None = None) -> State:
-        """A new state at the reference configuration, at rest unless ``velocity`` (n, 3) is given."""
+        """A new state at the reference configuration with the initial stress, at rest unless ``velocity`` (n, 3) is given."""
         F = self.scalar
         n = self.particle_count
         s = State.allocate(n, F, self.device)
         wp.copy(s.particle_x, self.particle_x0)
         wp.copy(s.particle_rho, self.particle_rho0)
+        wp.copy(s.particle_stress, self.particle_stress0)
         if velocity is not None:
             s.particle_v.assign(np.asarray(velocity, dtype=numpy_dtype(F)))
         return s

@@ -20,6 +20,7 @@ CASES = {
     "oscillating-plate": "oscillating_plate",
     "cantilever": "cantilever",
     "three-point-bending": "three_point_bending",
+    "floating-beam": "floating_beam",
 }
 
 

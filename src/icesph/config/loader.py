@@ -119,5 +119,5 @@ def load_case(case: str | Path, overrides: list[str] | None = None):
 
 
 def resolved_toml(config) -> str:
-    """The case as run, every default filled in, as TOML text."""
-    return tomli_w.dumps(config.model_dump(mode="json"))
+    """The case as run, every default filled in (keys left unset, e.g. no [water], are left out), as TOML text."""
+    return tomli_w.dumps(config.model_dump(mode="json", exclude_none=True))

@@ -15,7 +15,7 @@ from ..cases.registry import setup_models
 from .base import Strict
 
 __all__ = ["case_config_model", "Case", "Material", "ElasticMaterial", "DruckerPragerMaterial", "BodyConfig",
-           "Numerics", "Time", "Physics", "MATERIAL_MODELS"]
+           "Numerics", "Time", "Physics", "WaterConfig", "MATERIAL_MODELS"]
 
 
 class Case(Strict):
@@ -38,12 +38,27 @@ class DruckerPragerMaterial(Strict):
     density: float = Field(gt=0, le=1.0e5, description="reference density rho0 [kg/m^3]")
     youngs_modulus: float = Field(gt=0, le=1.0e13, description="Young's modulus E [Pa]")
     poisson_ratio: float = Field(gt=-1.0, lt=0.5, description="Poisson's ratio nu [-], in (-1, 0.5)")
-    cohesion: float = Field(gt=0, le=1.0e11, description="initial cohesion c0 [Pa]")
+    cohesion: float | None = Field(
+        None, gt=0, le=1.0e11, description="initial cohesion c0 [Pa]; or give material.tensile_strength"
+    )
+    tensile_strength: float | None = Field(
+        None, gt=0, le=1.0e11,
+        description="instead of cohesion: the intact tensile strength [Pa] in tensile_strength_state; c0 is chosen "
+                    "so that the material-point driver gives it (icesph.materials.cohesion_for_strength)",
+    )
+    tensile_strength_state: Literal["plane-strain", "uniaxial"] = Field(
+        "plane-strain", description="stress state of tensile_strength: plane-strain (a bent 2D beam) or uniaxial"
+    )
     friction_angle_deg: float = Field(gt=0, lt=90, description="friction angle phi [deg], in (0, 90)")
     dilatancy_angle_deg: float | None = Field(
         None, gt=0, description="dilatancy angle psi [deg], in (0, phi]; default phi / 3 (the paper's)"
     )
-    softening_modulus: float = Field(0.0, ge=0, description="k in c = c0 - k eps_p [Pa]")
+    softening_modulus: float | None = Field(
+        None, ge=0, le=1.0e13, description="k in c = c0 - k eps_p [Pa] (default 0); or give softening_strain"
+    )
+    softening_strain: float | None = Field(
+        None, gt=0, le=1.0e3, description="instead of softening_modulus: eps_p at which c reaches c_R [-]"
+    )
     residual_cohesion: float = Field(0.0, ge=0, description="c_R, the floor of the softened cohesion [Pa]")
     yield_matching: Literal["paper", "plane-strain"] = Field(
         "paper", description="cone constants: the paper's (Table 1) or Bui et al. (2008) plane strain"
@@ -56,12 +71,41 @@ class DruckerPragerMaterial(Strict):
                 f"material.dilatancy_angle_deg = {self.dilatancy_angle_deg!r}: expected <= "
                 f"material.friction_angle_deg ({self.friction_angle_deg!r})"
             )
-        if self.residual_cohesion > self.cohesion:
+        if (self.cohesion is None) == (self.tensile_strength is None):
             raise ValueError(
-                f"material.residual_cohesion = {self.residual_cohesion!r}: expected <= material.cohesion "
-                f"({self.cohesion!r})"
+                f"material: expected exactly one of cohesion ({self.cohesion!r}) and tensile_strength "
+                f"({self.tensile_strength!r})"
+            )
+        if self.softening_modulus is not None and self.softening_strain is not None:
+            raise ValueError(
+                f"material: expected at most one of softening_modulus ({self.softening_modulus!r}) and "
+                f"softening_strain ({self.softening_strain!r})"
+            )
+        if self.residual_cohesion > self.initial_cohesion:
+            raise ValueError(
+                f"material.residual_cohesion = {self.residual_cohesion!r}: expected <= the initial cohesion "
+                f"({self.initial_cohesion!r})"
             )
         return self
+
+    @property
+    def initial_cohesion(self) -> float:
+        """c0 [Pa]: ``cohesion``, or the one that gives ``tensile_strength``."""
+        if self.cohesion is not None:
+            return self.cohesion
+        from ..materials.drucker_prager import cohesion_for_strength
+
+        return cohesion_for_strength(
+            self.tensile_strength, friction_angle_deg=self.friction_angle_deg, poisson_ratio=self.poisson_ratio,
+            matching=self.yield_matching, state=self.tensile_strength_state,
+        )
+
+    @property
+    def softening(self) -> float:
+        """k [Pa]: ``softening_modulus``, or (c0 - c_R) / ``softening_strain``, or 0."""
+        if self.softening_strain is not None:
+            return (self.initial_cohesion - self.residual_cohesion) / self.softening_strain
+        return self.softening_modulus or 0.0
 
 
 Material = Annotated[Union[ElasticMaterial, DruckerPragerMaterial], Field(discriminator="model")]
@@ -151,6 +195,16 @@ class Time(Strict):
     )
 
 
+class WaterConfig(Strict):
+    """The water the ice floats in (``[water]``; :mod:`icesph.water`): buoyancy (paper Eq. 11), optional drag."""
+
+    level: float = Field(ge=-1.0e4, le=1.0e4, description="height of the water surface along -gravity [m]")
+    density: float = Field(1025.0, gt=0, le=1.0e5, description="water density rho_w [kg/m^3]")
+    drag_linear: float = Field(0.0, ge=0, le=1.0e6, description="linear drag lambda_1 [1/s] (0: off)")
+    drag_quadratic: float = Field(0.0, ge=0, le=1.0e6, description="quadratic drag lambda_2 [1/m] (0: off)")
+    current: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3, description="water velocity [m/s]")
+
+
 class Physics(Strict):
     gravity: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3, description="gravity [m/s^2], (x, y, z)")
 
@@ -170,6 +224,7 @@ def case_config_model():
         numerics: Numerics
         time: Time
         physics: Physics = Physics()
+        water: WaterConfig | None = None
         bodies: list[BodyConfig] = []
 
         @model_validator(mode="after")
@@ -179,6 +234,14 @@ def case_config_model():
                     f"time.snapshot_interval = {self.time.snapshot_interval!r}: expected >= "
                     f"time.output_interval ({self.time.output_interval!r})"
                 )
+            if self.water is not None:
+                if not any(self.physics.gravity):
+                    raise ValueError("water: a [water] table needs gravity; physics.gravity = [0, 0, 0]")
+                if self.material.density >= self.water.density:
+                    raise ValueError(
+                        f"material.density = {self.material.density!r}: expected below water.density "
+                        f"({self.water.density!r}) for floating ice"
+                    )
             names = [b.name for b in self.bodies]
             if len(set(names)) != len(names):
                 raise ValueError(f"bodies: names {names!r} must be unique")

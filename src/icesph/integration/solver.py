@@ -37,6 +37,7 @@ from ..sph.params import sph_params_type
 from ..sph.rates import rates_kernel
 from ..state import Model, State
 from ..types import mat_type, vec_type
+from ..water.forces import Water, up_axis
 from .launcher import LaunchPlan
 
 __all__ = ["Solver", "SolverOptions", "stable_time_step"]
@@ -54,7 +55,8 @@ class SolverOptions:
     (paper Eq. 8); gravity [m/s^2];
     max_neighbors: capacity of each particle's neighbour list (None: from h/dx and the dimension);
     kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix;
-    neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step).
+    neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step);
+    water: the water the ice floats in (:class:`icesph.water.Water`; None: none), which needs gravity.
     """
 
     cfl: float = 0.3
@@ -68,6 +70,7 @@ class SolverOptions:
     max_neighbors: int | None = None
     kernel_correction: bool = True
     neighbor_skin: float = 0.2
+    water: Water | None = None
 
 
 def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0) -> float:
@@ -141,6 +144,23 @@ class Solver:
         p.gravity = vec_type(F)(*[F(g) for g in options.gravity])
         p.load_t_start = F(model.load_window[0])
         p.load_t_end = F(model.load_window[1])
+        V = vec_type(F)
+        w = options.water
+        p.cell = F(model.spacing)
+        if w is None:
+            p.water_on = 0
+            p.up = V()
+            p.current = V()
+        else:
+            up, g_mag = up_axis(options.gravity)
+            p.water_on = 1
+            p.water_level = F(w.level)
+            p.water_density = F(w.density)
+            p.up = V(*[F(c) for c in up])
+            p.g_mag = F(g_mag)
+            p.drag_linear = F(w.drag_linear)
+            p.drag_quadratic = F(w.drag_quadratic)
+            p.current = V(*[F(c) for c in w.current])
         return p
 
     # -- the pieces of a step -------------------------------------------------------------------------

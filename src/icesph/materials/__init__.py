@@ -8,10 +8,10 @@ returns the new ``(sigma, eps_p)`` (eps_p: accumulated plastic strain, zero for 
 ``energy_density(sigma, params)`` the stored elastic energy per volume.
 """
 
-from .drucker_prager import DruckerPrager
+from .drucker_prager import DruckerPrager, cohesion_for_strength
 from .elastic import IsotropicElastic, LinearElastic
 
-__all__ = ["DruckerPrager", "IsotropicElastic", "LinearElastic", "material_from_config"]
+__all__ = ["DruckerPrager", "cohesion_for_strength", "IsotropicElastic", "LinearElastic", "material_from_config"]
 
 
 def material_from_config(m):
@@ -19,7 +19,7 @@ def material_from_config(m):
     if m.model == "elastic":
         return LinearElastic(density=m.density, youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio)
     return DruckerPrager(
-        density=m.density, youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio, cohesion=m.cohesion,
+        density=m.density, youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio, cohesion=m.initial_cohesion,
         friction_angle_deg=m.friction_angle_deg, dilatancy_angle_deg=m.dilatancy_angle_deg,
-        softening_modulus=m.softening_modulus, residual_cohesion=m.residual_cohesion, matching=m.yield_matching,
+        softening_modulus=m.softening, residual_cohesion=m.residual_cohesion, matching=m.yield_matching,
     )

@@ -53,7 +53,7 @@ from ..types import DeviceFunctions, mat_type
 from .elastic import IsotropicElastic
 from .objective import objective_helpers
 
-__all__ = ["DruckerPrager", "drucker_prager_device", "MATCHINGS"]
+__all__ = ["DruckerPrager", "drucker_prager_device", "MATCHINGS", "STRENGTH_STATES", "cohesion_for_strength"]
 
 MATCHINGS = ("paper", "plane-strain")
 
@@ -67,6 +67,33 @@ def _cone_constants(angle_deg: float, matching: str) -> tuple[float, float]:
     t = math.tan(a)
     d = math.sqrt(9.0 + 12.0 * t * t)
     return 3.0 * t / d, 3.0 / d
+
+
+#: the stress states in which a tensile strength can be given: direction of the stress ray (see strength_along)
+STRENGTH_STATES = ("plane-strain", "uniaxial")
+
+
+def _strength_direction(state: str, poisson_ratio: float) -> np.ndarray:
+    if state == "uniaxial":
+        return np.diag([1.0, 0.0, 0.0])
+    if state == "plane-strain":
+        return np.diag([1.0, 0.0, poisson_ratio])
+    raise ValueError(f"strength state must be one of {STRENGTH_STATES}, got {state!r}")
+
+
+def cohesion_for_strength(tensile_strength: float, *, friction_angle_deg: float, poisson_ratio: float,
+                          matching: str = "paper", state: str = "plane-strain") -> float:
+    """The cohesion c0 [Pa] at which the intact material's tensile strength in ``state`` ("plane-strain":
+    sigma_zz = nu sigma_xx, as in a bent plane-strain beam; "uniaxial") equals ``tensile_strength`` [Pa].
+
+    The strength is linear in c (:meth:`DruckerPrager.strength_along`), so c0 = sigma_t / sigma_t(c = 1);
+    the result reproduces ``tensile_strength`` through the driver to round-off (tests/test_water.py)."""
+    d = _strength_direction(state, poisson_ratio)
+    eta, xi = _cone_constants(friction_angle_deg, matching)
+    p = np.trace(d) / 3.0
+    dev = d - p * np.eye(3)
+    denom = math.sqrt(0.5 * float(np.sum(dev * dev))) + eta * p
+    return tensile_strength * denom / xi
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -149,11 +176,15 @@ class DruckerPrager(IsotropicElastic):
 
     def uniaxial_tensile_strength(self) -> float:
         """sigma_t [Pa] of the intact material in uniaxial stress."""
-        return self.strength_along(np.diag([1.0, 0.0, 0.0]))
+        return self.strength_along(_strength_direction("uniaxial", self.poisson_ratio))
 
     def plane_strain_tensile_strength(self) -> float:
         """sigma_t [Pa] of the intact material in plane-strain tension (sigma_zz = nu sigma_xx, elastic)."""
-        return self.strength_along(np.diag([1.0, 0.0, self.poisson_ratio]))
+        return self.strength_along(_strength_direction("plane-strain", self.poisson_ratio))
+
+    def tensile_strength(self, state: str = "plane-strain") -> float:
+        """sigma_t [Pa] of the intact material in ``state`` ("plane-strain" or "uniaxial")."""
+        return self.strength_along(_strength_direction(state, self.poisson_ratio))
 
     # -- device ---------------------------------------------------------------------------------------
     def device(self, F) -> DeviceFunctions:

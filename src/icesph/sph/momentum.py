@@ -5,7 +5,7 @@ r"""Second pair pass: the momentum equation (paper Eq. 6) and the closing half k
     a_i = \sum_j m_j\left(\frac{\sigma_i}{\rho_i^2} + \frac{\sigma_j}{\rho_j^2} - \Pi_{ij} I
           + f_{ij}^n (R_i + R_j)\right)\nabla_i W_{ij} + g + b_i(t)
 
-with tension-positive stress, :math:`f_{ij} = W_{ij}/W(\Delta d, h)`, the artificial stress :math:`R` of
+with tension-positive stress, the buoyancy and drag of :mod:`icesph.water` included in :math:`g`, :math:`f_{ij} = W_{ij}/W(\Delta d, h)`, the artificial stress :math:`R` of
 :mod:`icesph.sph.artificial_stress`, the body load :math:`b_i` of the case and Monaghan's viscosity
 
 .. math::
@@ -28,6 +28,7 @@ import warp as wp
 
 from ..types import mat_type, vec_type
 from .kernel_function import cubic_spline
+from ..water.forces import water_forces
 from .pair import pair_terms
 from .params import sph_params_type
 
@@ -40,6 +41,7 @@ def momentum_kernel(F, kernel_correction: bool):
     P = sph_params_type(F)
     kern = cubic_spline(F)
     own_term, pair_tensor = pair_terms(F, kernel_correction)
+    water_acceleration = water_forces(F)
 
     @wp.kernel(module="unique")
     def momentum(
@@ -103,6 +105,8 @@ def momentum_kernel(F, kernel_correction: bool):
                     pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
                     acc -= (mass[j] * pi_ij) * gradw
         acc += p.gravity
+        acc += water_acceleration(xi, vi, rhoi, p.water_on, p.water_level, p.water_density, p.up, p.g_mag,
+                                  p.cell, p.drag_linear, p.drag_quadratic, p.current)
         step = step_in[0] + 1
         t_new = F(step) * p.dt
         if t_new >= p.load_t_start and t_new <= p.load_t_end:

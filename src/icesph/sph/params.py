@@ -22,7 +22,9 @@ def sph_params_type(F):
         visc_alpha, visc_beta: Monaghan artificial viscosity coefficients [-]; sound_speed: c0 = sqrt(K/rho0)
         used by the viscosity [m/s]; stress_eps, stress_n: artificial stress epsilon and exponent n [-];
         xsph_eps: XSPH epsilon-bar [-]; dt: time step [s]; gravity [m/s^2]; load_t_start, load_t_end:
-        the window in which external loads act [s].
+        the window in which external loads act [s]; water_on (0/1), water_level [m], water_density
+        [kg/m^3], up (unit vector against gravity), g_mag [m/s^2], cell (the particle size dx) [m],
+        drag_linear [1/s], drag_quadratic [1/m], current [m/s]: the water of :mod:`icesph.water`.
         """
 
         h: F
@@ -40,5 +42,14 @@ def sph_params_type(F):
         gravity: V
         load_t_start: F
         load_t_end: F
+        water_on: wp.int32
+        water_level: F
+        water_density: F
+        up: V
+        g_mag: F
+        cell: F
+        drag_linear: F
+        drag_quadratic: F
+        current: V
 
     return SPHParams

@@ -1,0 +1,142 @@
+"""Buoyancy (paper Eq. 11), the floating equilibrium, and the Winkler foundation it makes."""
+
+import glob
+
+import h5py
+import numpy as np
+import pytest
+import warp as wp
+
+from icesph.cases import floating_beam
+from icesph.config import load_case
+from icesph.errors import CaseError
+from icesph.materials import DruckerPrager, cohesion_for_strength
+from icesph.run import run_case
+from icesph.water import floating_draft, hydrostatic_stress, submerged_fraction, water_forces
+
+
+def _device_water(x, v, rho, level, rho_w, dx, drag=(0.0, 0.0), current=(0.0, 0.0, 0.0), device="cpu"):
+    """The solver's device function on arrays of particles (acceleration (n, 3))."""
+    F = wp.float64
+    fn = water_forces(F)
+
+    @wp.kernel(module="unique")
+    def k(x: wp.array(dtype=wp.vec3d), v: wp.array(dtype=wp.vec3d), rho: wp.array(dtype=F), level: F, rho_w: F,
+          dx: F, l1: F, l2: F, cur: wp.vec3d, out: wp.array(dtype=wp.vec3d)):
+        i = wp.tid()
+        out[i] = fn(x[i], v[i], rho[i], 1, level, rho_w, wp.vec3d(F(0.0), F(1.0), F(0.0)), F(9.81), dx, l1, l2, cur)
+
+    n = len(x)
+    out = wp.zeros(n, dtype=wp.vec3d, device=device)
+    wp.launch(k, n, inputs=[wp.array(x, dtype=wp.vec3d, device=device), wp.array(v, dtype=wp.vec3d, device=device),
+                            wp.array(rho, dtype=F, device=device), level, rho_w, dx, drag[0], drag[1],
+                            wp.vec3d(*current)], outputs=[out], device=device)
+    return out.numpy()
+
+
+def test_column_buoyancy_is_exact_for_any_water_level(device):
+    # Eq. 11 with particle cubes that tile a column: the column's buoyancy is rho_w g (submerged length)
+    # exactly, for a level anywhere (inside a particle, on a face, above, below).
+    dx, n, rho_i, rho_w = 0.01, 7, 900.0, 1025.0
+    y = (np.arange(n) + 0.5) * dx
+    x = np.stack([np.zeros(n), y, np.zeros(n)], axis=1)
+    rng = np.random.default_rng(3)
+    for level in np.concatenate([rng.uniform(-0.02, 0.09, 40), [0.0, 0.03, 0.07]]):
+        a = _device_water(x, np.zeros_like(x), np.full(n, rho_i), level, rho_w, dx, device=device)
+        force = np.sum(a[:, 1] * rho_i * dx * dx)  # per metre, 2D
+        submerged = min(max(level, 0.0), n * dx)
+        assert force == pytest.approx(rho_w * 9.81 * submerged * dx, rel=1e-12, abs=1e-12)
+        assert np.allclose(a[:, 1], rho_w / rho_i * 9.81 * submerged_fraction(y, level, dx), rtol=1e-12, atol=1e-12)
+
+
+def test_drag_opposes_the_velocity_relative_to_the_current(device):
+    # a = -s rho_w/rho_i (l1 u + l2 |u| u), u = v - current, plus buoyancy along up
+    x = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]])  # submerged, half, dry
+    v = np.array([[0.3, -0.4, 0.0]] * 3)
+    cur = (0.1, 0.0, 0.0)
+    a = _device_water(x, v, np.full(3, 900.0), 0.0, 1000.0, 0.1, drag=(2.0, 3.0), current=cur, device=device)
+    u = v[0] - np.array(cur)
+    for s, ai in zip((1.0, 0.5, 0.0), a):
+        expect = s * 1000.0 / 900.0 * (np.array([0.0, 9.81, 0.0]) - (2.0 + 3.0 * np.linalg.norm(u)) * u)
+        assert np.allclose(ai, expect, rtol=1e-12, atol=1e-14)
+
+
+def test_hydrostatic_stress_vanishes_at_both_faces_at_the_draft():
+    h, rho_i, rho_w, g = 0.04, 900.0, 1000.0, 9.81
+    d = floating_draft(h, rho_i, rho_w)
+    assert d == pytest.approx(0.036)
+    top, level = h - d, 0.0
+    z = np.array([top, level, top - h])
+    s = hydrostatic_stress(z, top, level, rho_i, rho_w, g, 2, 0.3)
+    assert s[0, 1, 1] == 0.0 and abs(s[2, 1, 1]) < 1e-12
+    assert s[1, 1, 1] == pytest.approx(-rho_i * g * (h - d))  # the weight of the freeboard
+    assert s[1, 2, 2] == pytest.approx(0.3 * s[1, 1, 1]) and s[1, 0, 0] == 0.0
+    with pytest.raises(ValueError, match="does not float"):
+        floating_draft(h, 1030.0, 1025.0)
+
+
+@pytest.mark.parametrize("state", ["plane-strain", "uniaxial"])
+def test_cohesion_from_tensile_strength_reproduces_it_through_the_driver(state):
+    # c0 chosen by cohesion_for_strength: the driver's stress ray in that state reaches yield at sigma_t,
+    # F(sigma_t) = 0, and 1% past it the return map pulls the stress back.
+    sigma_t, nu = 53e3, 0.3
+    c0 = cohesion_for_strength(sigma_t, friction_angle_deg=36.0, poisson_ratio=nu, state=state)
+    mat = DruckerPrager(youngs_modulus=61e6, poisson_ratio=nu, cohesion=c0, friction_angle_deg=36.0)
+    assert mat.tensile_strength(state) == pytest.approx(sigma_t, rel=1e-12)
+    d = np.diag([1.0, 0.0, nu if state == "plane-strain" else 0.0])
+    f = mat.yield_function(np.stack([sigma_t * d, 1.01 * sigma_t * d]), np.zeros(2))
+    assert abs(f[0]) < 1e-9 * sigma_t and f[1] > 0
+
+
+def test_free_floating_sheet_stays_at_its_draft(tmp_path):
+    # No load, no drag: a sheet placed at its draft with the hydrostatic stress state must not move. Over two
+    # heave periods (2 pi sqrt(rho_i h / (rho_w g)) = 0.38 s each) every particle's vertical displacement stays
+    # below 2e-6 m and its speed below 1e-4 m/s: a sheet off its draft by 1% (0.36 mm) heaves at 6 mm/s, and
+    # one started stress-free is compressed by its own weight and bounces at about 1e-2 m/s.
+    cfg = load_case("floating-beam", floating_beam.AT_REST)
+    res = run_case(cfg, tmp_path / "rest", progress=False, log=lambda *a: None)
+    assert res.summary["simulated_time"] >= 0.8 - 1e-9
+    worst_u = worst_v = 0.0
+    for f in sorted(glob.glob(str(tmp_path / "rest" / "snapshots" / "*.h5"))):
+        with h5py.File(f, "r") as snap:
+            worst_u = max(worst_u, float(np.abs(snap["displacement"][:, 1]).max()))
+            worst_v = max(worst_v, float(np.abs(snap["velocity"][...]).max()))
+    assert worst_u < floating_beam.AT_REST_DISPLACEMENT, worst_u
+    assert worst_v < floating_beam.AT_REST_VELOCITY, worst_v
+
+
+def test_floating_beam_matches_the_winkler_foundation(tmp_path):
+    # The static deflection under a line load against the closed form of an infinite beam on a Winkler
+    # foundation of stiffness rho_w g: within 5% (the issue's figure) of the centre deflection at the centre,
+    # at l_c and at 2 l_c. Shear deformation, which the closed form leaves out, adds about 1.9% at the centre.
+    cfg = load_case("floating-beam", floating_beam.QUICK)
+    res = run_case(cfg, tmp_path / "load", progress=False, log=lambda *a: None)
+    checks = floating_beam.check(res.out_dir, res.series, cfg)
+    assert len(checks) == 3 and all(c.passed for c in checks), checks
+    # and it has settled: the last 10% of the run moves the centre by under 0.5%
+    u0 = res.series["uy_0"]
+    tail = u0[int(0.9 * len(u0)):]
+    assert np.ptp(tail) < 5e-3 * abs(u0[-1])
+
+
+@pytest.mark.parametrize("override, words", [
+    (["physics.gravity=[0.0, 0.0, 0.0]"], "water: a [water] table needs gravity"),
+    (["material.density=1000.0"], "material.density = 1000.0: expected below water.density"),
+    (["water.density=-1.0"], "water.density = -1.0"),
+    (["water.drag_linear=-2.0"], "water.drag_linear = -2.0"),
+])
+def test_water_case_errors_name_the_key(override, words):
+    with pytest.raises(CaseError) as e:
+        load_case("floating-beam", override)
+    assert words in str(e.value)
+
+
+@pytest.mark.parametrize("override, words", [
+    (["material.tensile_strength=5e5"], "expected exactly one of cohesion (580000.0) and tensile_strength"),
+    (["material.softening_strain=0.002"], "expected at most one of softening_modulus"),
+    (["material.residual_cohesion=6e5"], "material.residual_cohesion = 600000.0: expected <= the initial cohesion"),
+])
+def test_strength_options_errors_name_the_keys(override, words):
+    with pytest.raises(CaseError) as e:
+        load_case("three-point-bending", override)
+    assert words in str(e.value)

@@ -71,11 +71,13 @@ class Diagnostics:
     metre in 2D; zero at the first sample), and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m].
     A plastic material adds ``eps_p_max``, the largest accumulated plastic strain in the solid, and
     ``eps_p_max_x0, eps_p_max_y0`` (``_z0``): the reference position of the particle that holds it [m].
+    Each of the case's ``monitors`` (:class:`icesph.cases.common.Monitor`) adds its own columns.
     """
 
-    def __init__(self, model: Model, probes: list[Probe], body_impulse: wp.array | None = None):
+    def __init__(self, model: Model, probes: list[Probe], body_impulse: wp.array | None = None, monitors=()):
         self.model = model
         self.probes = probes
+        self.monitors = list(monitors)
         self.body_impulse = body_impulse
         self.last_sample_time = 0.0
         self._body_of = model.host["body"][model.solid_count:]
@@ -110,6 +112,8 @@ class Diagnostics:
         if self.body_impulse is not None:
             for b in self.model.bodies:
                 names += [f"{b.name}_f{a}" for a in axes] + [f"{b.name}_u{a}" for a in axes]
+        for mon in self.monitors:
+            names += list(mon.columns)
         return names
 
     def sample(self, state: State, time: float = 0.0) -> dict[str, float]:
@@ -155,4 +159,11 @@ class Diagnostics:
                     out[f"{body.name}_f{'xyz'[a]}"] = float(force[b, a])
                 for a in range(dim):
                     out[f"{body.name}_u{'xyz'[a]}"] = float(u[a])
+        if self.monitors:
+            ns = m.solid_count
+            arrays = {"x": state.particle_x.numpy()[:ns], "v": state.particle_v.numpy()[:ns],
+                      "eps_p": state.particle_eps_p.numpy()[:ns], "stress": state.particle_stress.numpy()[:ns]}
+            for mon in self.monitors:
+                values = mon.sample(arrays)
+                out.update({c: float(values[c]) for c in mon.columns})
         return out

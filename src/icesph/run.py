@@ -63,7 +63,7 @@ def water_from_config(w):
     if w is None:
         return None
     return Water(level=w.level, density=w.density, drag_linear=w.drag_linear, drag_quadratic=w.drag_quadratic,
-                 current=tuple(w.current))
+                 current=tuple(w.current), dry_top=w.dry_top)
 
 
 class Simulation:
@@ -108,7 +108,7 @@ class Simulation:
         first = self.model.state(velocity)
         self.state = self.solver.prime(first, self.model.state())
         self.spare = first
-        self.diagnostics = Diagnostics(self.model, self.build.probes, self.solver.body_impulse)
+        self.diagnostics = Diagnostics(self.model, self.build.probes, self.solver.body_impulse, self.build.monitors)
         self.step_count = 0
 
     @property
@@ -131,6 +131,7 @@ class Simulation:
         """The solver's arrays that one step leaves for the next (besides the State)."""
         sv, nb = self.solver, self.solver.neighbors
         return {"correction": sv.correction, "art_stress": sv.art_stress, "body_impulse": sv.body_impulse,
+                "dry_top": sv.dry_top,
                 "nbr_count": nb.count, "nbr_index": nb.index, "nbr_x_ref": nb.x_ref}
 
     def checkpoint_meta(self) -> dict:
@@ -299,6 +300,8 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     def record(snapshot: bool):
         row = {"time": sim.time, "step": sim.step_count, "dt": dt, **sim.diagnostics.sample(sim.state, sim.time)}
         ts.write(row)
+        if sim.build.dry_top is not None:
+            sim.solver.set_dry_top(sim.build.dry_top())
         if snapshot:
             arrays = sim.state.to_numpy()
             snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Probe", "CaseBuild", "CheckResult", "format_checks"]
+__all__ = ["Probe", "Monitor", "CaseBuild", "CheckResult", "format_checks"]
 
 
 @dataclass(frozen=True)
@@ -20,13 +20,32 @@ class Probe:
     component: int
 
 
+class Monitor:
+    """A case's own measurement, taken at every output step on the host and written to timeseries.csv.
+
+    ``columns``: the names it writes; ``sample(arrays)`` gets the solid's state as numpy arrays
+    (``x``, ``v``, ``eps_p``, ``stress``, each indexed like the solid particles) and returns one float per
+    column. Keep it a function of the state alone: a resumed run then writes the same rows (events are
+    found afterwards, from the columns)."""
+
+    columns: list[str] = []
+
+    def sample(self, arrays: dict) -> dict[str, float]:  # pragma: no cover - interface
+        raise NotImplementedError
+
+
 @dataclass
 class CaseBuild:
-    """probes: recorded in timeseries.csv; reference: t [s] -> {probe name: reference values} for plots."""
+    """probes: recorded in timeseries.csv; reference: t [s] -> {probe name: reference values} for plots;
+    monitors: the case's own measurements (:class:`Monitor`)."""
 
     probes: list[Probe] = field(default_factory=list)
     reference: Callable[[np.ndarray], dict[str, np.ndarray]] | None = None
     reference_label: str = "reference"
+    monitors: list[Monitor] = field(default_factory=list)
+    #: optional: () -> bool mask over the solid of the particles whose top may stay dry (the intact sheet;
+    #: :mod:`icesph.water.forces`), called after each output sample (so a monitor may compute it)
+    dry_top: Callable[[], np.ndarray] | None = None
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,7 @@
 """Where the shipped cases are found. A case is a sub-package of :mod:`icesph.cases` with
 
-* ``case.toml``: the shipped case file (full resolution);
+* ``case.toml``: the shipped case file (full resolution); a case may ship further parameter sets as other
+  TOML files of its folder, registered as ``"name": "package/file.toml"``;
 * ``Setup``: the pydantic model of its ``[setup]`` table, with a ``kind`` literal equal to the case name;
 * ``build(config, builder) -> CaseBuild``: lays out particles, bodies, loads and probes;
 * ``QUICK``: ``--set`` style overrides for the quick variant that runs in the test suite;
@@ -21,6 +22,8 @@ CASES = {
     "cantilever": "cantilever",
     "three-point-bending": "three_point_bending",
     "floating-beam": "floating_beam",
+    "sloping-structure": "sloping_structure",
+    "sloping-structure-31mpa": "sloping_structure/case_31mpa.toml",
 }
 
 
@@ -28,13 +31,21 @@ def case_names() -> list[str]:
     return list(CASES)
 
 
+def _split(name: str) -> tuple[str, str]:
+    package, _, file = CASES[name].partition("/")
+    return package, file or "case.toml"
+
+
 def case_module(name: str):
-    return importlib.import_module(f"icesph.cases.{CASES[name]}")
+    """The package of a shipped case, or of the case whose ``[setup] kind`` is ``name``."""
+    return importlib.import_module(f"icesph.cases.{_split(name)[0]}")
 
 
 def case_path(name: str) -> Path:
-    return Path(__file__).parent / CASES[name] / "case.toml"
+    package, file = _split(name)
+    return Path(__file__).parent / package / file
 
 
 def setup_models() -> list:
-    return [case_module(name).Setup for name in CASES]
+    packages = dict.fromkeys(_split(name)[0] for name in CASES)
+    return [importlib.import_module(f"icesph.cases.{p}").Setup for p in packages]

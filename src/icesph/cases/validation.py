@@ -3,6 +3,8 @@
     python -m icesph.cases.validation plate-convergence [--spacings 0.004 0.002 0.001] [--out DIR]
     python -m icesph.cases.validation cantilever-convergence [--spacings 0.05 0.04 0.025 0.02] [--out DIR]
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
+    python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
+    python -m icesph.cases.validation sloping-structure [--cases sloping-structure sloping-structure-31mpa] [--reuse]
 
 Each writes ``<study>.csv`` and ``<study>.md`` (default folder: ``docs/results``) with the command line
 that produced them, so the docs quote measured numbers only.
@@ -20,7 +22,7 @@ from ..analysis import oscillation_period, relative_l2
 from ..config import load_case
 from ..run import run_case
 
-__all__ = ["plate_convergence", "cantilever_convergence", "bending_rate"]
+__all__ = ["plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure"]
 
 
 def _write(out: Path, name: str, header: list[str], rows: list[list], note: str) -> None:
@@ -109,9 +111,83 @@ def bending_rate(spacings, speeds, travel: float, out: Path, device: str) -> Non
            f"{travel * 1e3:g} mm of bearing travel, shipped case otherwise. The paper's speed is 0.00015 m/s.")
 
 
+def winkler_convergence(spacings, out: Path, device: str) -> None:
+    """The floating beam under a line load at several spacings: deflection at 0, l_c, 2 l_c against the
+    Winkler closed form."""
+    from . import floating_beam as fb
+
+    rows = []
+    for dx in spacings:
+        cfg = load_case("floating-beam", [f"numerics.spacing={dx}", "time.snapshot_interval=0.8"])
+        with tempfile.TemporaryDirectory() as tmp:
+            res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
+        checks = fb.check(res.out_dir, res.series, cfg)
+        w0 = checks[0].reference
+        rows.append([dx, round(cfg.setup.thickness / dx), res.summary["particles"]]
+                    + [v for c in checks for v in (c.measured, (c.measured - c.reference) / w0)]
+                    + [res.summary["wall_seconds"]])
+    _write(out, "winkler_convergence",
+           ["dx [m]", "particles through h", "particles", "w(0) [m]", "error / w(0)", "w(l_c) [m]", "error / w(0)",
+            "w(2 l_c) [m]", "error / w(0)", "wall [s]"], rows,
+           "Floating beam (case floating-beam) under a 4.34 N/m line load, settled over 0.8 s, against the infinite "
+           "beam on a Winkler foundation k = rho_w g (Hetenyi), w(0) = 1.000 mm, l_c = 0.156 m. Shear deformation, "
+           "left out by the closed form, adds about 1.9% at the centre.")
+
+
+def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = False) -> None:
+    """The sloping-structure cases at full length: breaking events, lengths, loads per cycle, Croasdale's
+    breaking term. Each run is kept in ``runs/<case>`` (snapshots, plots) and summarised in a table;
+    ``reuse``: tabulate the completed runs found there instead of running again."""
+    import json
+
+    from . import sloping_structure as ss
+    from ..io.timeseries import read_timeseries
+    from ..materials import material_from_config
+    from ..run import RunResult
+
+    rows, events_rows = [], []
+    for name in cases:
+        cfg = load_case(name)
+        done = runs / name / "summary.json"
+        if reuse and done.is_file() and json.loads(done.read_text())["status"] == "completed":
+            cfg = load_case(runs / name / "case.toml")
+            res = RunResult(runs / name, json.loads(done.read_text()), read_timeseries(runs / name / "timeseries.csv"))
+        else:
+            res = run_case(cfg, runs / name, device=device, progress=False, overwrite=True)
+        events = ss.breaking_events(res.series, cfg)
+        cycles = ss.cycle_loads(res.series, events)
+        lc = ss.characteristic(cfg)
+        hb = ss.croasdale_breaking_load(cfg)
+        mat = material_from_config(cfg.material)
+        first = events[0]["length"] if events else float("nan")
+        mean = sum(c["mean"] for c in cycles) / len(cycles) if cycles else float("nan")
+        rows.append([name, cfg.material.youngs_modulus, mat.plane_strain_tensile_strength(), mat.cohesion, lc,
+                     first, cfg.setup.reference_breaking_length or float("nan"), first / lc, len(events),
+                     res.series["pieces"][-1], mean, cycles[0]["peak"] if cycles else float("nan"), hb,
+                     mean / hb, res.summary["wall_seconds"]])
+        for k, e in enumerate(events):
+            c = cycles[k] if k < len(cycles) else {"mean": float("nan"), "peak": float("nan")}
+            events_rows.append([name, k + 1, e["time"], e["length"], e["length"] / lc, c["mean"], c["peak"]])
+    _write(out, "sloping_structure",
+           ["case", "E [Pa]", "tensile strength (driver) [Pa]", "cohesion [Pa]", "l_c [m]", "first breaking length [m]",
+            "model test [m]", "first / l_c", "breaking events", "pieces at the end", "mean cycle load H [N/m]",
+            "first-cycle peak H [N/m]", "Croasdale H_B [N/m]", "mean / H_B", "wall [s]"], rows,
+           "Level ice against a downward sloping structure (paper Sec. 5.3), shipped cases as they are "
+           "(slope 45 deg, dx = H/4, V = 0.045 m/s). Croasdale's 2D breaking term with mu = 0 (frictionless "
+           "contact). Runs kept in " + str(runs) + ".")
+    _write(out, "sloping_structure_events",
+           ["case", "event", "time [s]", "broken piece length [m]", "length / l_c", "mean H of the cycle before [N/m]",
+            "peak H of the cycle before [N/m]"], events_rows,
+           "Every breaking event of the runs above, with the load of the cycle that ends in it.")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate"])
+    p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate",
+                                      "winkler-convergence", "sloping-structure"])
+    p.add_argument("--cases", nargs="+", default=["sloping-structure", "sloping-structure-31mpa"])
+    p.add_argument("--runs", default="runs", help="sloping-structure: where the runs are kept")
+    p.add_argument("--reuse", action="store_true", help="sloping-structure: tabulate completed runs found in --runs")
     p.add_argument("--speeds", nargs="+", type=float)
     p.add_argument("--travel", type=float, default=0.0009, help="bending-rate: bearing travel [m]")
     p.add_argument("--spacings", nargs="+", type=float)
@@ -122,6 +198,10 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.study == "plate-convergence":
         plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time, a.device)
+    elif a.study == "winkler-convergence":
+        winkler_convergence(a.spacings or [0.0066667, 0.005, 0.0033333], Path(a.out), a.device)
+    elif a.study == "sloping-structure":
+        sloping_structure(a.cases, Path(a.out), a.device, Path(a.runs), a.reuse)
     elif a.study == "bending-rate":
         bending_rate(a.spacings or [0.00875], a.speeds or [0.1, 0.05, 0.02, 0.01, 0.005], a.travel, Path(a.out),
                      a.device)

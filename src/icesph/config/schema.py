@@ -203,6 +203,9 @@ class WaterConfig(Strict):
     drag_linear: float = Field(0.0, ge=0, le=1.0e6, description="linear drag lambda_1 [1/s] (0: off)")
     drag_quadratic: float = Field(0.0, ge=0, le=1.0e6, description="quadratic drag lambda_2 [1/m] (0: off)")
     current: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3, description="water velocity [m/s]")
+    dry_top: bool = Field(
+        True, description="the ice's top face stays dry below the level (floating-ice theory); false: paper Eq. 11 alone"
+    )
 
 
 class Physics(Strict):

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
 import warp as wp
 
 from ..bodies.forces import body_impulse_kernel
@@ -111,6 +112,11 @@ class Solver:
         self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.unstable = wp.zeros(1, dtype=wp.int32, device=dev)
+        #: 1 where an ice particle's top face, when it is the top of the ice, stays dry below the water level
+        #: (:mod:`icesph.water.forces`); set by :meth:`set_dry_top`
+        self.dry_top = wp.zeros(max(1, model.solid_count), dtype=wp.int32, device=dev)
+        if options.water is not None and options.water.dry_top:
+            self.dry_top.fill_(1)
         self._scratch_step = wp.zeros(1, dtype=wp.int32, device=dev)
 
         self._rates = rates_kernel(model.dim, F, options.velocity_gradient, options.kernel_correction)
@@ -147,6 +153,7 @@ class Solver:
         V = vec_type(F)
         w = options.water
         p.cell = F(model.spacing)
+        p.dry_area = F(model.spacing ** (model.dim - 1))
         if w is None:
             p.water_on = 0
             p.up = V()
@@ -201,7 +208,7 @@ class Solver:
         plan.add(
             self._momentum, m.solid_count,
             [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
-             self.art_stress, self.correction, m.particle_mass, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
+             self.art_stress, self.correction, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
              m.solid_count, self.F(kick), self.speed_limit, self.params],
             [s_out.particle_v, s_out.particle_a, step_out, self.unstable],
             offset=0,
@@ -213,6 +220,13 @@ class Solver:
             [self.body_impulse],
             offset=m.solid_count,
         )
+
+    def set_dry_top(self, mask) -> None:
+        """Which ice particles keep a dry top face (bool (solid_count,)); e.g. the intact sheet but not the
+        broken pieces, which the water floods. Without water or with ``water.dry_top`` off: ignored."""
+        if self.options.water is None or not self.options.water.dry_top:
+            return
+        self.dry_top.assign(np.asarray(mask, dtype=np.int32))
 
     def prime(self, state: State, scratch: State) -> State:
         """Prepare a fresh state for stepping: neighbour list, correction matrices, dummy stresses,

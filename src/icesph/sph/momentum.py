@@ -54,6 +54,7 @@ def momentum_kernel(F, kernel_correction: bool):
         art_stress: wp.array(dtype=M),
         correction: wp.array(dtype=M),
         mass: wp.array(dtype=F),
+        dry_top: wp.array(dtype=wp.int32),
         load: wp.array(dtype=V),
         normal: wp.array(dtype=V),
         nbr_count: wp.array(dtype=wp.int32),
@@ -79,6 +80,7 @@ def momentum_kernel(F, kernel_correction: bool):
         si = own_term(sigma[i], rhoi, correction[i])
         ri = art_stress[i]
         acc = V()
+        covered = int(0)  # an ice particle sits right above this one (its top face is not the sheet's top)
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
             xij = xi - x[j]
@@ -98,6 +100,10 @@ def momentum_kernel(F, kernel_correction: bool):
                     fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj
             acc += fij
             if j < solid_count:
+                dz = -wp.dot(xij, p.up)
+                if dz > F(0.5) * p.cell and dz < F(1.5) * p.cell:
+                    if wp.length(-xij - dz * p.up) < F(0.5) * p.cell:
+                        covered = 1
                 vij = vi - (v[j] + half_dt * a[j])
                 vr = wp.dot(vij, xij)
                 if vr < F(0.0):
@@ -107,6 +113,11 @@ def momentum_kernel(F, kernel_correction: bool):
         acc += p.gravity
         acc += water_acceleration(xi, vi, rhoi, p.water_on, p.water_level, p.water_density, p.up, p.g_mag,
                                   p.cell, p.drag_linear, p.drag_quadratic, p.current)
+        if p.water_on != 0 and covered == 0 and dry_top[i] != 0:
+            # the dry top face of a sheet pushed below the level: the water presses on its bottom only
+            sub = p.water_level - wp.dot(xi, p.up) - F(0.5) * p.cell
+            if sub > F(0.0):
+                acc += (p.water_density * p.g_mag * sub * p.dry_area / mass[i]) * p.up
         step = step_in[0] + 1
         t_new = F(step) * p.dt
         if t_new >= p.load_t_start and t_new <= p.load_t_end:

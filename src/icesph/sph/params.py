@@ -24,7 +24,8 @@ def sph_params_type(F):
         xsph_eps: XSPH epsilon-bar [-]; dt: time step [s]; gravity [m/s^2]; load_t_start, load_t_end:
         the window in which external loads act [s]; water_on (0/1), water_level [m], water_density
         [kg/m^3], up (unit vector against gravity), g_mag [m/s^2], cell (the particle size dx) [m],
-        drag_linear [1/s], drag_quadratic [1/m], current [m/s]: the water of :mod:`icesph.water`.
+        drag_linear [1/s], drag_quadratic [1/m], current [m/s]: the water of :mod:`icesph.water`; dry_area:
+        the top face of a particle, dx^(dim-1) [m^(dim-1)].
         """
 
         h: F
@@ -48,6 +49,7 @@ def sph_params_type(F):
         up: V
         g_mag: F
         cell: F
+        dry_area: F
         drag_linear: F
         drag_quadratic: F
         current: V

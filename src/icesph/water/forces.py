@@ -12,6 +12,17 @@ nothing above. Because the cubes of a column tile it, the buoyancy of a column i
 :math:`\rho_w g` times its submerged length, whatever the level: a sheet floats at its true draft and a
 deflection :math:`w` adds exactly :math:`\rho_w g w` per area (the Winkler foundation of floating ice).
 
+Dry top (``dry_top``, on by default). Eq. 11 as written gives a particle at most its own volume's buoyancy,
+as if water flooded the top of the ice as soon as it dips below the level. Floating-ice theory (the
+Winkler foundation, Croasdale's loads) has the water press on the bottom only: a sheet pushed down by
+:math:`w` gets :math:`\rho_w g w` per area back however far it goes, while the freeboard is only a tenth of
+the thickness. With ``dry_top``, an ice particle with no ice particle right above it (within half a
+spacing sideways, one spacing up) whose top face lies below the level also gets the pressure its missing
+water column would have had on that face, :math:`\rho_w g (z_w - z_i - \Delta x/2)\,\Delta x^{d-1}`
+upward: a column's buoyancy is then :math:`\rho_w g` times the depth of its bottom. The solver's mask
+``dry_top`` says which particles may have a dry top: all ice by default; a case with broken ice sets it to
+the intact sheet (the water floods broken pieces), e.g. :mod:`icesph.cases.sloping_structure`.
+
 Drag (off by default; the paper names the missing water resistance as the reason its rubble loads are
 low): a force per submerged volume :math:`-\rho_w (\lambda_1 u + \lambda_2 |u| u)` with
 :math:`u = v_i - v_{current}`, i.e. the acceleration
@@ -41,13 +52,15 @@ __all__ = ["Water", "submerged_fraction", "water_forces"]
 @dataclass(frozen=True, kw_only=True)
 class Water:
     """The water half-space. level: height of the surface along ``up`` [m]; density: rho_w [kg/m^3];
-    drag_linear: lambda_1 [1/s]; drag_quadratic: lambda_2 [1/m]; current: the water's velocity [m/s]."""
+    drag_linear: lambda_1 [1/s]; drag_quadratic: lambda_2 [1/m]; current: the water's velocity [m/s];
+    dry_top: the top face of the ice stays dry when pushed below the level (see the module)."""
 
     level: float
     density: float = 1025.0
     drag_linear: float = 0.0
     drag_quadratic: float = 0.0
     current: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    dry_top: bool = True
 
     def __post_init__(self):
         for key in ("level", "density", "drag_linear", "drag_quadratic"):

@@ -15,7 +15,8 @@ Measured, written by the run:
   :mod:`icesph.water.forces`): the mask follows the sheet found by the monitor at each output step;
 * the breaking events, from the accumulated plastic strain field by :class:`BreakingMonitor`: particles
   fully softened (:math:`c = c_R`) are cracked; the intact particles connected (lattice neighbours in the
-  reference configuration) to the clamped end form the sheet, and ``front_x0`` is the mean over the
+  reference configuration) form pieces, the biggest in the far quarter of the sheet is the sheet (should
+  the clamped end crack too, the sheet is still found), and ``front_x0`` is the mean over the
   sheet's rows of its foremost particle's reference x. A breaking event is a jump of ``front_x0`` by more
   than the thickness (a crack through the depth cuts a piece off; crushing at the contact eats the front a
   particle at a time); the piece's length is the jump (its length in the reference configuration, which
@@ -59,8 +60,10 @@ from ..common import CaseBuild, CheckResult, Monitor
 __all__ = ["Setup", "build", "check", "postprocess", "QUICK", "BreakingMonitor", "breaking_events",
            "croasdale_breaking_load", "cycle_loads"]
 
-#: the quick variant (tests): a shorter sheet, first break only
-QUICK = ["setup.sheet_length=1.2", "time.end_time=1.0", "time.snapshot_interval=0.5"]
+#: the quick variant (tests): the shipped case up to just past its first break (at t = 0.99 s). A shorter
+#: sheet is no cheaper: at 1.2 m its clamped end cracks, at 1.6 m the first crack stops one row short of
+#: the bottom, pinned in compression, until past 1.5 s.
+QUICK = ["time.end_time=1.1", "time.snapshot_interval=0.55"]
 
 
 class Setup(Strict):
@@ -149,11 +152,12 @@ class BreakingMonitor(Monitor):
 
     def sample(self, arrays: dict) -> dict[str, float]:
         lab = self.labels(arrays["eps_p"])
-        main = lab[-1][lab[-1] >= 0]
-        if len(main) == 0:
+        far = lab[(3 * self.nx) // 4:]
+        ids, counts = np.unique(far[far >= 0], return_counts=True)
+        if len(ids) == 0:
             self.sheet = np.zeros(len(self.i), dtype=bool)
             return {"front_x0": float("nan"), "pieces": 0.0}
-        sheet = lab == main.min()
+        sheet = lab == ids[np.argmax(counts)]  # the sheet: the biggest intact set in the far quarter
         self.sheet = sheet[self.i, self.j]
         rows = sheet.any(axis=0)
         first = np.argmax(sheet, axis=0)  # the foremost sheet cell of each row

@@ -1,0 +1,95 @@
+"""Level ice against a downward sloping structure: the breaking monitor, Croasdale's breaking term, and the
+quick case, which must break the sheet."""
+
+import math
+
+import numpy as np
+import pytest
+
+from icesph.cases import sloping_structure as ss
+from icesph.config import load_case
+from icesph.materials import material_from_config
+from icesph.run import run_case
+
+
+def _monitor(nx=40, ny=4, dx=0.01):
+    i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    x0 = np.stack([(i.ravel() + 0.5) * dx, (j.ravel() + 0.5) * dx - 0.036, np.zeros(nx * ny)], axis=1)
+    mon = ss.BreakingMonitor(x0, dx, 0.0, -0.036, nx, ny, softened_strain=1.0)
+    return mon, i.ravel(), j.ravel()
+
+
+def test_monitor_finds_a_crack_through_the_depth_and_nothing_less():
+    mon, i, j = _monitor()
+    eps = np.zeros(len(i))
+    assert mon.sample({"eps_p": eps}) == {"front_x0": pytest.approx(0.005), "pieces": 0.0}
+    eps[(i == 15) & (j >= 1)] = 1.0  # a crack from the top down to the last row: not through
+    assert mon.sample({"eps_p": eps})["front_x0"] == pytest.approx(0.005)
+    eps[(i == 15) & (j == 0)] = 1.0  # now through the depth: the front moves behind the crack
+    out = mon.sample({"eps_p": eps})
+    assert out["front_x0"] == pytest.approx(0.165) and out["pieces"] == 1.0
+    assert mon.sheet.sum() == 24 * 4 and not mon.sheet[i < 15].any()
+
+
+def test_monitor_a_diagonal_crack_separates_and_crushing_moves_the_front_by_one_row_only():
+    mon, i, j = _monitor()
+    eps = np.zeros(len(i))
+    eps[i == 20 + j] = 1.0  # a diagonal line of cracked particles: intact ones touch only at corners
+    out = mon.sample({"eps_p": eps})
+    assert out["pieces"] == 1.0
+    assert out["front_x0"] == pytest.approx(np.mean([(20 + jj + 1.5) * 0.01 for jj in range(4)]))
+    mon2, i2, j2 = _monitor()
+    crushed = np.zeros(len(i2))
+    crushed[(i2 == 0) & (j2 == 3)] = 1.0  # the corner at the contact crushes
+    assert mon2.sample({"eps_p": crushed})["front_x0"] == pytest.approx(0.005 + 0.01 / 4)
+
+
+def test_breaking_events_are_jumps_of_the_front_longer_than_the_thickness():
+    cfg = load_case("sloping-structure")
+    t = np.linspace(0.0, 3.0, 301)
+    front = np.where(t < 1.0, 0.005, np.where(t < 2.0, 0.3, 0.55)) + 0.0025 * (t > 0.5)  # one crushing step too
+    load = np.where(t < 1.0, 60 * t, np.where(t < 2.0, 30 * (t - 1.0), 20.0))
+    series = {"time": t, "front_x0": front, "structure_fx": -load}
+    ev = ss.breaking_events(series, cfg)
+    assert [round(e["time"], 6) for e in ev] == [1.0, 2.0]
+    assert ev[0]["length"] == pytest.approx(0.295) and ev[1]["length"] == pytest.approx(0.25)
+    cyc = ss.cycle_loads(series, ev)
+    assert cyc[0]["peak"] == pytest.approx(59.4) and cyc[0]["mean"] == pytest.approx(29.7)
+
+
+def test_croasdale_breaking_term_is_the_edge_load_that_breaks_a_floating_beam():
+    # Hetenyi: a semi-infinite beam on a Winkler foundation under an edge load V has its largest moment
+    # M = V e^(-pi/4) sin(pi/4) / beta at beta x = pi/4; sigma_f = 6 M / h^2 gives the breaking V, and the
+    # frictionless slope turns it into H = V tan(alpha). Croasdale's 0.68 is that constant, rounded.
+    cfg = load_case("sloping-structure")
+    mat = material_from_config(cfg.material)
+    h, e, k = cfg.setup.thickness, mat.youngs_modulus, cfg.water.density * 9.81
+    beta = (k / (4.0 * e * h**3 / 12.0)) ** 0.25
+    v = mat.plane_strain_tensile_strength() * h * h * beta / (6.0 * math.exp(-math.pi / 4) * math.sin(math.pi / 4))
+    assert ss.croasdale_breaking_load(cfg) == pytest.approx(v * math.tan(math.radians(45.0)), rel=5e-3)
+    assert mat.plane_strain_tensile_strength() == pytest.approx(53.0e3, rel=1e-12)
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    cfg = load_case("sloping-structure", ss.QUICK)
+    res = run_case(cfg, tmp_path_factory.mktemp("slope") / "run", progress=False, log=lambda *a: None)
+    return cfg, res
+
+
+def test_quick_sloping_structure_breaks_the_sheet_by_bending(quick_run):
+    # The quick variant must break the ice at least once. The crack is a bending crack: it starts in the top
+    # row (a sheet pushed down at its edge is in tension on top), no further from the structure than the
+    # largest moment of an edge-loaded floating beam, pi / sqrt(8) l_c = 1.11 l_c; the load on the structure
+    # before the break is within a factor 2 of Croasdale's breaking term (module docstring).
+    cfg, res = quick_run
+    events = ss.breaking_events(res.series, cfg)
+    assert len(events) >= 1, res.series["front_x0"][-1]
+    lc = ss.characteristic(cfg)
+    assert 0.0 < events[0]["length"] <= math.pi / math.sqrt(8.0) * lc
+    s = res.series
+    k = int(np.nonzero(s["time"] >= events[0]["time"])[0][0])
+    assert s["eps_p_max_y0"][k] > ss._geometry(cfg)["bottom"] + ss._geometry(cfg)["h"] - cfg.numerics.spacing
+    peak = ss.cycle_loads(s, events)[0]["peak"]
+    assert 0.5 <= peak / ss.croasdale_breaking_load(cfg) <= 2.0
+    assert (res.out_dir / "ice_load.png").is_file() and (res.out_dir / "plastic_strain.png").is_file()

@@ -61,7 +61,7 @@ def test_not_toml_and_not_a_file(tmp_path):
 def test_shipped_cases_are_valid():
     for name in CASES:
         cfg = load_case(name)
-        assert cfg.setup.kind == name
+        assert cfg.case.name == name and name.startswith(cfg.setup.kind)
 
 
 def test_cli_prints_one_line_without_traceback(tmp_path):
@@ -87,7 +87,7 @@ BAD_ICE = [
     (["material.friction_angle_deg=90.0"], "material.friction_angle_deg = 90.0", "less than 90"),
     (["material.friction_angle_deg=0.0"], "material.friction_angle_deg = 0.0", "greater than 0"),
     (["material.dilatancy_angle_deg=40.0"], "material.dilatancy_angle_deg = 40.0", "<= material.friction_angle_deg"),
-    (["material.residual_cohesion=1.0e6"], "material.residual_cohesion = 1000000.0", "<= material.cohesion"),
+    (["material.residual_cohesion=1.0e6"], "material.residual_cohesion = 1000000.0", "<= the initial cohesion"),
     (["material.softening_modulus=-1.0"], "material.softening_modulus = -1.0", "greater than or equal to 0"),
     (["material.cohesion=-1.0"], "material.cohesion = -1.0", "greater than 0"),
     (['material.model="steel"'], "material.model = 'steel'", "'elastic', 'drucker-prager'"),

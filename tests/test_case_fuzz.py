@@ -18,7 +18,7 @@ from icesph.config.loader import parse_case, read_case_table
 from icesph.errors import CaseError
 
 EXAMPLES = int(os.environ.get("ICESPH_FUZZ_EXAMPLES", "300"))
-CASES = ["cantilever", "three-point-bending", "oscillating-plate"]
+CASES = ["cantilever", "three-point-bending", "oscillating-plate", "floating-beam", "sloping-structure"]
 TABLES = {name: read_case_table(name)[0] for name in CASES}
 COUNT = {"total": 0, "valid": 0, "rejected": 0, "stepped": 0, "refused_at_build": 0}
 

@@ -126,8 +126,10 @@ def test_floating_beam_matches_the_winkler_foundation(tmp_path):
     (["water.drag_linear=-2.0"], "water.drag_linear = -2.0"),
 ])
 def test_water_case_errors_name_the_key(override, words):
+    from icesph.run import Simulation
+
     with pytest.raises(CaseError) as e:
-        load_case("floating-beam", override)
+        Simulation(load_case("floating-beam", override))  # the cross-table checks: before any work too
     assert words in str(e.value)
 
 

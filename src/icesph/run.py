@@ -66,12 +66,26 @@ def water_from_config(w):
                  current=tuple(w.current), dry_top=w.dry_top)
 
 
+def _check_water(cfg) -> None:
+    """The [water] table against the rest of the case (two tables, so not in either one's schema)."""
+    if cfg.water is None:
+        return
+    if not any(cfg.physics.gravity):
+        raise CaseError("water: a [water] table needs gravity, and physics.gravity = [0, 0, 0]")
+    if cfg.material.density >= cfg.water.density:
+        raise CaseError(
+            f"material.density = {cfg.material.density!r}: expected below water.density ({cfg.water.density!r}) "
+            f"for floating ice"
+        )
+
+
 class Simulation:
     """A case built on a device: model, solver, the two states and the diagnostics."""
 
     def __init__(self, cfg, device: str = "cpu"):
         init()
         self.cfg = cfg
+        _check_water(cfg)
         self.device = resolve_device(device)
         material = material_from_config(cfg.material)
         builder = ModelBuilder(

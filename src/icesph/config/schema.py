@@ -237,14 +237,6 @@ def case_config_model():
                     f"time.snapshot_interval = {self.time.snapshot_interval!r}: expected >= "
                     f"time.output_interval ({self.time.output_interval!r})"
                 )
-            if self.water is not None:
-                if not any(self.physics.gravity):
-                    raise ValueError("water: a [water] table needs gravity; physics.gravity = [0, 0, 0]")
-                if self.material.density >= self.water.density:
-                    raise ValueError(
-                        f"material.density = {self.material.density!r}: expected below water.density "
-                        f"({self.water.density!r}) for floating ice"
-                    )
             names = [b.name for b in self.bodies]
             if len(set(names)) != len(names):
                 raise ValueError(f"bodies: names {names!r} must be unique")

@@ -93,6 +93,17 @@ def test_existing_run_is_not_overwritten(plate_runs):
         run_case(cfg, res.out_dir, progress=False, log=lambda *a: None)
 
 
+def test_check_of_a_finished_run_gives_the_same_figures_without_running(plate_runs, capsys):
+    from icesph.cli import main
+
+    cfg, res = plate_runs[0.004]
+    expected = case_module("oscillating-plate").check(res.out_dir, res.series, cfg)
+    code = main(["check", "--run", str(res.out_dir)])
+    out = capsys.readouterr().out
+    assert code == (0 if all(c.passed for c in expected) else 1)
+    assert f"{expected[0].measured:.6g}" in out
+
+
 def test_cantilever_reference_static_limit():
     # the modal series must sum to the static deflection P L^3 / (3 E' I) (40 modes: to 1e-5)
     p = dict(length=2.0, thickness=0.2, density=1000.0, youngs_modulus=1e8, poisson_ratio=0.3)

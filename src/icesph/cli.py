@@ -72,12 +72,25 @@ def _cmd_check(args) -> int:
     from .cases.common import format_checks
     from .run import run_case
 
-    cfg = _load(args)
-    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix=f"icesph-check-{cfg.case.name}-"))
-    result = run_case(cfg, out, device=args.device, overwrite=args.overwrite)
     from .cases.registry import case_module
 
-    checks = case_module(cfg.setup.kind).check(out, result.series, cfg)
+    if not args.run and not args.case:
+        raise CaseError("check: give a case (a shipped name or a TOML file) or --run DIR")
+    if args.run:
+        # check a run that is already there (a long one, or one resumed): its own case.toml and time series
+        from .config import load_case
+        from .io.timeseries import read_timeseries
+
+        out = Path(args.run)
+        if not (out / "timeseries.csv").is_file() or not (out / "case.toml").is_file():
+            raise CaseError(f"--run {out}: expected a run folder with case.toml and timeseries.csv")
+        cfg = load_case(out / "case.toml")
+        series = read_timeseries(out / "timeseries.csv")
+    else:
+        cfg = _load(args)
+        out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix=f"icesph-check-{cfg.case.name}-"))
+        series = run_case(cfg, out, device=args.device, overwrite=args.overwrite).series
+    checks = case_module(cfg.setup.kind).check(out, series, cfg)
     print(format_checks(checks))
     ok = all(c.passed for c in checks)
     print("PASS" if ok else "FAIL")
@@ -105,7 +118,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its newest checkpoint")
     c = sub.add_parser("cases", help="list the shipped cases")
     c.add_argument("-v", "--verbose", action="store_true")
-    common(sub.add_parser("check", help="run a case and print its validation metrics with pass/fail"))
+    chk = sub.add_parser("check", help="run a case (or take a finished run) and print its validation metrics")
+    common(chk, optional_case=True)
+    chk.add_argument("--run", metavar="DIR", help="check the run already in DIR instead of running the case")
     return p
 
 

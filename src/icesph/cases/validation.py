@@ -4,6 +4,7 @@
     python -m icesph.cases.validation cantilever-convergence [--spacings 0.05 0.04 0.025 0.02] [--out DIR]
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
     python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
+    python -m icesph.cases.validation first-break [--spacings 0.01 0.0066667] [--angles 30 45 60]
     python -m icesph.cases.validation sloping-structure [--cases sloping-structure sloping-structure-31mpa] [--reuse]
 
 Each writes ``<study>.csv`` and ``<study>.md`` (default folder: ``docs/results``) with the command line
@@ -22,7 +23,8 @@ from ..analysis import oscillation_period, relative_l2
 from ..config import load_case
 from ..run import run_case
 
-__all__ = ["plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure"]
+__all__ = ["plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
+           "first_break"]
 
 
 def _write(out: Path, name: str, header: list[str], rows: list[list], note: str) -> None:
@@ -181,10 +183,37 @@ def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = F
            "Every breaking event of the runs above, with the load of the cycle that ends in it.")
 
 
+def first_break(spacings, angles, out: Path, device: str) -> None:
+    """The first break of the sloping-structure case (E = 61 MPa) against resolution and slope angle:
+    breaking length, time, and the peak load before it."""
+    from . import sloping_structure as ss
+
+    rows = []
+    for dx in spacings:
+        for angle in angles:
+            cfg = load_case("sloping-structure", [f"numerics.spacing={dx}", f"setup.slope_angle_deg={angle}",
+                                                  "time.end_time=1.6", "time.snapshot_interval=1.6"])
+            with tempfile.TemporaryDirectory() as tmp:
+                res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
+            events = ss.breaking_events(res.series, cfg)
+            lc = ss.characteristic(cfg)
+            first = events[0] if events else {"time": float("nan"), "length": float("nan")}
+            cycles = ss.cycle_loads(res.series, events[:1])
+            peak = cycles[0]["peak"] if cycles else float("nan")
+            rows.append([dx, round(cfg.setup.thickness / dx), angle, first["time"], first["length"],
+                         first["length"] / lc, peak, ss.croasdale_breaking_load(cfg), res.summary["wall_seconds"]])
+    _write(out, "sloping_first_break",
+           ["dx [m]", "particles through H", "slope angle [deg]", "first break time [s]", "breaking length [m]",
+            "length / l_c", "peak H before it [N/m]", "Croasdale H_B [N/m]", "wall [s]"], rows,
+           "First break of level ice against the downward sloping structure (E = 61 MPa, sigma_b = 53 kPa, "
+           "H = 0.04 m, V = 0.045 m/s), run to 1.6 s. Model test: 0.253 m; the paper's SPH: 0.297 m; l_c = 0.437 m.")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate",
-                                      "winkler-convergence", "sloping-structure"])
+                                      "winkler-convergence", "sloping-structure", "first-break"])
+    p.add_argument("--angles", nargs="+", type=float, help="first-break: slope angles [deg]")
     p.add_argument("--cases", nargs="+", default=["sloping-structure", "sloping-structure-31mpa"])
     p.add_argument("--runs", default="runs", help="sloping-structure: where the runs are kept")
     p.add_argument("--reuse", action="store_true", help="sloping-structure: tabulate completed runs found in --runs")
@@ -200,6 +229,8 @@ def main(argv=None) -> int:
         plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time, a.device)
     elif a.study == "winkler-convergence":
         winkler_convergence(a.spacings or [0.0066667, 0.005, 0.0033333], Path(a.out), a.device)
+    elif a.study == "first-break":
+        first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device)
     elif a.study == "sloping-structure":
         sloping_structure(a.cases, Path(a.out), a.device, Path(a.runs), a.reuse)
     elif a.study == "bending-rate":

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["plot_run"]
+__all__ = ["plot_run", "plot_plastic_strain"]
 
 
 def plot_run(out_dir: str | Path, series: dict[str, np.ndarray], probes, reference=None, reference_label="reference"):
@@ -46,3 +46,38 @@ def plot_run(out_dir: str | Path, series: dict[str, np.ndarray], probes, referen
     plt.close(fig)
     written.append(path)
     return written
+
+
+def plot_plastic_strain(run_dir: str | Path, softened_strain: float, figsize=(10, 2.6), xlim=None,
+                        water_level: float | None = None) -> Path | None:
+    """``plastic_strain.png``: the last snapshot's particles, ice coloured by accumulated plastic strain (the
+    colour saturates where the cohesion has reached c_R), bodies grey. Returns the path, None without a
+    snapshot."""
+    import h5py
+
+    run_dir = Path(run_dir)
+    snaps = sorted((run_dir / "snapshots").glob("snap_*.h5"))
+    if not snaps:
+        return None
+    with h5py.File(snaps[-1], "r") as f:
+        x, body, eps = f["position"][...], f["body"][...], f["plastic_strain"][...]
+        time = float(f.attrs["time"])
+    ice = body < 0
+    fig, ax = plt.subplots(figsize=figsize)
+    ax.scatter(x[~ice, 0], x[~ice, 1], s=2, c="0.6")
+    sc = ax.scatter(x[ice, 0], x[ice, 1], s=3, c=eps[ice], cmap="inferno_r", vmin=0,
+                    vmax=min(softened_strain, max(1e-12, float(eps[ice].max()))))
+    fig.colorbar(sc, ax=ax, label="accumulated plastic strain [-]")
+    if water_level is not None:
+        ax.axhline(water_level, color="tab:blue", lw=0.6)
+    ax.set_aspect("equal")
+    if xlim is not None:
+        ax.set_xlim(*xlim)
+    ax.set_title(f"t = {time:.4g} s")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    fig.tight_layout()
+    out = run_dir / "plastic_strain.png"
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+    return out

@@ -267,7 +267,6 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
 def postprocess(run_dir, series, cfg) -> list[Path]:
     """Plots: the ice load against time with the breaking events and the mean load per cycle (Fig. 11),
     the sheet's front against time, and the last snapshot coloured by plastic strain (Fig. 10)."""
-    import h5py
     import matplotlib
 
     matplotlib.use("Agg")
@@ -297,27 +296,12 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     fig.savefig(written[-1], dpi=120)
     plt.close(fig)
 
-    snaps = sorted((run_dir / "snapshots").glob("snap_*.h5"))
+    from ...io.plots import plot_plastic_strain
+
     mat = material_from_config(cfg.material)
-    for snap_path in snaps[-1:]:
-        with h5py.File(snap_path, "r") as f:
-            x, body, eps = f["position"][...], f["body"][...], f["plastic_strain"][...]
-            time = float(f.attrs["time"])
-        ice = body < 0
-        fig, ax = plt.subplots(figsize=(10, 3.2))
-        ax.scatter(x[~ice, 0], x[~ice, 1], s=1, c="0.6")
-        sc = ax.scatter(x[ice, 0], x[ice, 1], s=2, c=eps[ice], cmap="inferno_r", vmin=0,
-                        vmax=min(mat.softened_strain, max(1e-12, float(eps[ice].max()))))
-        fig.colorbar(sc, ax=ax, label="accumulated plastic strain [-]")
-        ax.axhline(cfg.water.level, color="tab:blue", lw=0.6)
-        ax.set_aspect("equal")
-        ax.set_xlim(-cfg.setup.structure_depth / _geometry(cfg)["tan_a"] - cfg.setup.structure_width,
-                    min(float(x[ice, 0].max()), 4 * characteristic(cfg)))
-        ax.set_title(f"t = {time:.3g} s")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        fig.tight_layout()
-        written.append(run_dir / "plastic_strain.png")
-        fig.savefig(written[-1], dpi=150)
-        plt.close(fig)
+    xlim = (-cfg.setup.structure_depth / _geometry(cfg)["tan_a"] - cfg.setup.structure_width, 4 * characteristic(cfg))
+    path = plot_plastic_strain(run_dir, mat.softened_strain, figsize=(10, 3.2), xlim=xlim,
+                               water_level=cfg.water.level)
+    if path is not None:
+        written.append(path)
     return written

@@ -270,21 +270,9 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     fig.savefig(written[-1], dpi=120)
     plt.close(fig)
 
-    snap = _last_snapshot(run_dir)
-    if snap is not None:
-        x = snap["position"]
-        ice = snap["body"] < 0
-        fig, ax = plt.subplots(figsize=(10, 2.6))
-        ax.scatter(x[~ice, 0], x[~ice, 1], s=2, c="0.6")
-        sc = ax.scatter(x[ice, 0], x[ice, 1], s=3, c=snap["plastic_strain"][ice], cmap="inferno_r",
-                        vmin=0, vmax=min(mat.softened_strain, max(1e-12, snap["plastic_strain"][ice].max())))
-        fig.colorbar(sc, ax=ax, label="accumulated plastic strain [-]")
-        ax.set_aspect("equal")
-        ax.set_title(f"t = {snap['time']:.4g} s")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        fig.tight_layout()
-        written.append(run_dir / "plastic_strain.png")
-        fig.savefig(written[-1], dpi=150)
-        plt.close(fig)
+    from ...io.plots import plot_plastic_strain
+
+    path = plot_plastic_strain(run_dir, mat.softened_strain)
+    if path is not None:
+        written.append(path)
     return written

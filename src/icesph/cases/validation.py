@@ -4,6 +4,7 @@
     python -m icesph.cases.validation cantilever-convergence [--spacings 0.05 0.04 0.025 0.02] [--out DIR]
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
     python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
+    python -m icesph.cases.validation winkler-load
     python -m icesph.cases.validation first-break [--spacings 0.01 0.0066667] [--angles 30 45 60]
     python -m icesph.cases.validation sloping-structure [--cases sloping-structure sloping-structure-31mpa] [--reuse]
 
@@ -24,7 +25,7 @@ from ..config import load_case
 from ..run import run_case
 
 __all__ = ["plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
-           "first_break"]
+           "first_break", "winkler_load"]
 
 
 def _write(out: Path, name: str, header: list[str], rows: list[list], note: str) -> None:
@@ -136,6 +137,33 @@ def winkler_convergence(spacings, out: Path, device: str) -> None:
            "left out by the closed form, adds about 1.9% at the centre.")
 
 
+def winkler_load(out: Path, device: str) -> None:
+    """The floating beam at a small and at a large load, the large one also with a thick freeboard (a light
+    ice: the top stays dry without the dry-top model) and with the Gray artificial stress: which part of
+    the water model or of the solver makes the response depart from the linear closed form."""
+    from . import floating_beam as fb
+
+    variants = [(4.34, 900.0, 33.0, 0.0), (52.0, 900.0, 33.0, 0.0), (52.0, 500.0, 44.0, 0.0), (52.0, 900.0, 33.0, 0.3)]
+    rows = []
+    for load, rho, drag, eps in variants:
+        cfg = load_case("floating-beam", [f"setup.line_load={load}", f"material.density={rho}",
+                                          f"water.drag_linear={drag}", f"numerics.artificial_stress_epsilon={eps}",
+                                          "time.snapshot_interval=0.8"])
+        with tempfile.TemporaryDirectory() as tmp:
+            res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
+        c = fb.check(res.out_dir, res.series, cfg)
+        h = cfg.setup.thickness
+        freeboard = h * (1.0 - rho / cfg.water.density)
+        rows.append([load, rho, freeboard, eps, c[0].measured, c[0].reference, c[0].measured / freeboard,
+                     (c[0].measured - c[0].reference) / c[0].reference,
+                     (c[2].measured - c[2].reference) / c[0].reference])
+    _write(out, "winkler_load",
+           ["line load [N/m]", "ice density [kg/m^3]", "freeboard [m]", "artificial stress eps", "w(0) [m]",
+            "Winkler w(0) [m]", "w(0) / freeboard", "error at 0 / w(0)", "error at 2 l_c / w(0)"], rows,
+           "Floating beam (case floating-beam, 8 particles through h, 0.8 s) at two loads. The large load pushes "
+           "the top under water (three times the freeboard) with rho_i = 900, not with rho_i = 500.")
+
+
 def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = False) -> None:
     """The sloping-structure cases at full length: breaking events, lengths, loads per cycle, Croasdale's
     breaking term. Each run is kept in ``runs/<case>`` (snapshots, plots) and summarised in a table;
@@ -212,7 +240,7 @@ def first_break(spacings, angles, out: Path, device: str) -> None:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate",
-                                      "winkler-convergence", "sloping-structure", "first-break"])
+                                      "winkler-convergence", "winkler-load", "sloping-structure", "first-break"])
     p.add_argument("--angles", nargs="+", type=float, help="first-break: slope angles [deg]")
     p.add_argument("--cases", nargs="+", default=["sloping-structure", "sloping-structure-31mpa"])
     p.add_argument("--runs", default="runs", help="sloping-structure: where the runs are kept")
@@ -229,6 +257,8 @@ def main(argv=None) -> int:
         plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time, a.device)
     elif a.study == "winkler-convergence":
         winkler_convergence(a.spacings or [0.0066667, 0.005, 0.0033333], Path(a.out), a.device)
+    elif a.study == "winkler-load":
+        winkler_load(Path(a.out), a.device)
     elif a.study == "first-break":
         first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device)
     elif a.study == "sloping-structure":

@@ -141,3 +141,22 @@ def test_a_body_too_small_for_the_spacing_is_an_error(tmp_path):
                                 'hi = [3.001, 0.001, 0]\n')
     with pytest.raises(CaseError, match="bodies.0.shape"):
         Simulation(load_case(path))
+
+
+def test_fracture_energy_fixes_the_energy_of_a_one_particle_crack_at_any_spacing():
+    # Crack band: with material.fracture_energy G_f the softening strain is 2 G_f / ((c0 - c_R) dx), so a band
+    # one particle wide that softens from c0 to c_R takes (c0 - c_R) eps_s dx / 2 = G_f per area, whatever dx.
+    from icesph.config.loader import parse_case, read_case_table
+    from icesph.materials import material_from_config
+
+    table, _ = read_case_table(ICE)
+    del table["material"]["softening_modulus"]
+    table["material"].update(fracture_energy=2.94, residual_cohesion=1.0e5)
+    for dx in (0.004375, 0.00875, 0.0175):
+        table["numerics"]["spacing"] = dx
+        mat = material_from_config(parse_case(table).material)
+        drop = mat.cohesion - mat.residual_cohesion
+        assert 0.5 * drop * mat.softened_strain * dx == pytest.approx(2.94, rel=1e-12)
+    table["material"]["softening_strain"] = 0.01
+    with pytest.raises(CaseError, match="at most one of softening_modulus, softening_strain and fracture_energy"):
+        parse_case(table)

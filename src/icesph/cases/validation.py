@@ -5,6 +5,7 @@
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
     python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
     python -m icesph.cases.validation winkler-load
+    python -m icesph.cases.validation bending-fracture-energy [--spacings 0.00875 0.004375] [--fracture-energy 2.94]
     python -m icesph.cases.validation first-break [--spacings 0.01 0.0066667] [--angles 30 45 60]
     python -m icesph.cases.validation sloping-structure [--cases sloping-structure sloping-structure-31mpa] [--reuse]
 
@@ -25,7 +26,7 @@ from ..config import load_case
 from ..run import run_case
 
 __all__ = ["plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
-           "first_break", "winkler_load"]
+           "first_break", "winkler_load", "bending_fracture_energy"]
 
 
 def _write(out: Path, name: str, header: list[str], rows: list[list], note: str) -> None:
@@ -137,6 +138,42 @@ def winkler_convergence(spacings, out: Path, device: str) -> None:
            "left out by the closed form, adds about 1.9% at the centre.")
 
 
+def bending_fracture_energy(spacings, fracture_energy: float, speed: float, travel: float, out: Path,
+                            device: str) -> None:
+    """Three-point bending at several spacings with the shipped softening modulus and with a fracture energy
+    (crack band, ``material.fracture_energy``): does the peak flexural stress still depend on dx?"""
+    from ..config.loader import parse_case, read_case_table
+    from ..materials import material_from_config
+    from . import three_point_bending as tpb
+
+    rows = []
+    for softening in ("modulus", "fracture_energy"):
+        for dx in spacings:
+            table, _ = read_case_table("three-point-bending")
+            ramp = min(0.002, 0.1 * travel / speed)
+            table["numerics"]["spacing"] = dx
+            table["setup"].update(load_speed=speed, ramp_time=ramp)
+            table["time"].update(end_time=ramp + travel / speed, output_interval=travel / speed / 400,
+                                 snapshot_interval=travel / speed / 8)
+            if softening == "fracture_energy":
+                del table["material"]["softening_modulus"]
+                table["material"]["fracture_energy"] = fracture_energy
+            cfg = parse_case(table)
+            mat = material_from_config(cfg.material)
+            with tempfile.TemporaryDirectory() as tmp:
+                res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
+                checks = {c.name: c for c in tpb.check(Path(tmp) / "r", res.series, cfg)}
+            sigma = tpb.flexural_stress(res.series, cfg)
+            rows.append([softening, dx, round(cfg.setup.thickness / dx), mat.softening_modulus, mat.softened_strain,
+                         float(sigma.max()), checks["pieces at the end [-]"].measured, res.summary["wall_seconds"]])
+    _write(out, "bending_fracture_energy",
+           ["softening", "dx [m]", "particles through H", "k [Pa]", "softening strain [-]",
+            "peak flexural stress [Pa]", "pieces", "wall [s]"], rows,
+           f"Three-point bending (shipped case) at {speed:g} m/s to {travel * 1e3:g} mm of bearing travel: the shipped "
+           f"softening modulus k = 2.5e8 Pa at every spacing, against a fracture energy G_f = {fracture_energy:g} J/m^2 "
+           "(the k it gives at H/16 is the shipped one), for which k = (c0 - c_R)^2 dx / (2 G_f).")
+
+
 def winkler_load(out: Path, device: str) -> None:
     """The floating beam at a small and at a large load, the large one also with a thick freeboard (a light
     ice: the top stays dry without the dry-top model) and with the Gray artificial stress: which part of
@@ -211,16 +248,22 @@ def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = F
            "Every breaking event of the runs above, with the load of the cycle that ends in it.")
 
 
-def first_break(spacings, angles, out: Path, device: str) -> None:
+def first_break(spacings, angles, out: Path, device: str, fracture_energy: float | None = None) -> None:
     """The first break of the sloping-structure case (E = 61 MPa) against resolution and slope angle:
-    breaking length, time, and the peak load before it."""
+    breaking length, time, and the peak load before it; with ``fracture_energy``, the softening from it."""
+    from ..config.loader import apply_overrides, parse_case, read_case_table
     from . import sloping_structure as ss
 
     rows = []
     for dx in spacings:
         for angle in angles:
-            cfg = load_case("sloping-structure", [f"numerics.spacing={dx}", f"setup.slope_angle_deg={angle}",
-                                                  "time.end_time=1.6", "time.snapshot_interval=1.6"])
+            table, _ = read_case_table("sloping-structure")
+            table = apply_overrides(table, [f"numerics.spacing={dx}", f"setup.slope_angle_deg={angle}",
+                                            "time.end_time=1.6", "time.snapshot_interval=1.6"])
+            if fracture_energy is not None:
+                del table["material"]["softening_strain"]
+                table["material"]["fracture_energy"] = fracture_energy
+            cfg = parse_case(table)
             with tempfile.TemporaryDirectory() as tmp:
                 res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
             events = ss.breaking_events(res.series, cfg)
@@ -230,17 +273,20 @@ def first_break(spacings, angles, out: Path, device: str) -> None:
             peak = cycles[0]["peak"] if cycles else float("nan")
             rows.append([dx, round(cfg.setup.thickness / dx), angle, first["time"], first["length"],
                          first["length"] / lc, peak, ss.croasdale_breaking_load(cfg), res.summary["wall_seconds"]])
-    _write(out, "sloping_first_break",
+    _write(out, "sloping_first_break" + (f"_gf{fracture_energy:g}" if fracture_energy is not None else ""),
            ["dx [m]", "particles through H", "slope angle [deg]", "first break time [s]", "breaking length [m]",
             "length / l_c", "peak H before it [N/m]", "Croasdale H_B [N/m]", "wall [s]"], rows,
            "First break of level ice against the downward sloping structure (E = 61 MPa, sigma_b = 53 kPa, "
-           "H = 0.04 m, V = 0.045 m/s), run to 1.6 s. Model test: 0.253 m; the paper's SPH: 0.297 m; l_c = 0.437 m.")
+           "H = 0.04 m, V = 0.045 m/s), run to 1.6 s. Model test: 0.253 m; the paper's SPH: 0.297 m; l_c = 0.437 m."
+           + (f" Softening from a fracture energy of {fracture_energy:g} J/m^2." if fracture_energy is not None else ""))
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate",
-                                      "winkler-convergence", "winkler-load", "sloping-structure", "first-break"])
+                                      "winkler-convergence", "winkler-load", "sloping-structure", "first-break",
+                                      "bending-fracture-energy"])
+    p.add_argument("--fracture-energy", type=float, default=2.94, help="bending-fracture-energy: G_f [J/m^2]")
     p.add_argument("--angles", nargs="+", type=float, help="first-break: slope angles [deg]")
     p.add_argument("--cases", nargs="+", default=["sloping-structure", "sloping-structure-31mpa"])
     p.add_argument("--runs", default="runs", help="sloping-structure: where the runs are kept")
@@ -257,10 +303,14 @@ def main(argv=None) -> int:
         plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time, a.device)
     elif a.study == "winkler-convergence":
         winkler_convergence(a.spacings or [0.0066667, 0.005, 0.0033333], Path(a.out), a.device)
+    elif a.study == "bending-fracture-energy":
+        bending_fracture_energy(a.spacings or [0.00875, 0.004375], a.fracture_energy, (a.speeds or [0.02])[0],
+                                a.travel, Path(a.out), a.device)
     elif a.study == "winkler-load":
         winkler_load(Path(a.out), a.device)
     elif a.study == "first-break":
-        first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device)
+        gf = a.fracture_energy if "--fracture-energy" in (argv if argv is not None else sys.argv) else None
+        first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device, gf)
     elif a.study == "sloping-structure":
         sloping_structure(a.cases, Path(a.out), a.device, Path(a.runs), a.reuse)
     elif a.study == "bending-rate":

@@ -9,7 +9,7 @@ from __future__ import annotations
 import functools
 from typing import Annotated, Literal, Union
 
-from pydantic import Field, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 
 from ..cases.registry import setup_models
 from .base import Strict
@@ -59,6 +59,12 @@ class DruckerPragerMaterial(Strict):
     softening_strain: float | None = Field(
         None, gt=0, le=1.0e3, description="instead of softening_modulus: eps_p at which c reaches c_R [-]"
     )
+    fracture_energy: float | None = Field(
+        None, gt=0, le=1.0e9,
+        description="instead of softening_modulus: G_f [J/m^2]; the softening strain is 2 G_f / ((c0 - c_R) dx), "
+                    "so a crack one particle wide dissipates G_f per area at any spacing (crack band)",
+    )
+    _band: float | None = PrivateAttr(None)
     residual_cohesion: float = Field(0.0, ge=0, description="c_R, the floor of the softened cohesion [Pa]")
     yield_matching: Literal["paper", "plane-strain"] = Field(
         "paper", description="cone constants: the paper's (Table 1) or Bui et al. (2008) plane strain"
@@ -76,10 +82,11 @@ class DruckerPragerMaterial(Strict):
                 f"material: expected exactly one of cohesion ({self.cohesion!r}) and tensile_strength "
                 f"({self.tensile_strength!r})"
             )
-        if self.softening_modulus is not None and self.softening_strain is not None:
+        given = [k for k in ("softening_modulus", "softening_strain", "fracture_energy") if getattr(self, k) is not None]
+        if len(given) > 1:
             raise ValueError(
-                f"material: expected at most one of softening_modulus ({self.softening_modulus!r}) and "
-                f"softening_strain ({self.softening_strain!r})"
+                "material: expected at most one of softening_modulus, softening_strain and fracture_energy, got "
+                + ", ".join(f"{k} = {getattr(self, k)!r}" for k in given)
             )
         if self.residual_cohesion > self.initial_cohesion:
             raise ValueError(
@@ -102,9 +109,15 @@ class DruckerPragerMaterial(Strict):
 
     @property
     def softening(self) -> float:
-        """k [Pa]: ``softening_modulus``, or (c0 - c_R) / ``softening_strain``, or 0."""
+        """k [Pa]: ``softening_modulus``, or (c0 - c_R) / ``softening_strain``, or from ``fracture_energy`` and
+        the particle spacing (crack band: k = (c0 - c_R)^2 dx / (2 G_f)), or 0."""
         if self.softening_strain is not None:
             return (self.initial_cohesion - self.residual_cohesion) / self.softening_strain
+        if self.fracture_energy is not None:
+            if self._band is None:
+                raise ValueError("material.fracture_energy needs the particle spacing (a whole case file)")
+            drop = self.initial_cohesion - self.residual_cohesion
+            return drop * drop * self._band / (2.0 * self.fracture_energy)
         return self.softening_modulus or 0.0
 
 
@@ -232,6 +245,8 @@ def case_config_model():
 
         @model_validator(mode="after")
         def _intervals(self):
+            if isinstance(self.material, DruckerPragerMaterial):
+                self.material._band = self.numerics.spacing  # the crack band of material.fracture_energy
             if self.time.snapshot_interval < self.time.output_interval:
                 raise ValueError(
                     f"time.snapshot_interval = {self.time.snapshot_interval!r}: expected >= "

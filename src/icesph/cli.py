@@ -62,9 +62,9 @@ def _cmd_cases(args) -> int:
 
     for name in CASES:
         cfg = load_case(name)
-        print(f"{name:<20} {cfg.case.description}")
+        print(f"{name:<24} {cfg.case.description}")
         if args.verbose:
-            print(f"{'':<20} {case_path(name)}")
+            print(f"{'':<24} {case_path(name)}")
     return 0
 
 

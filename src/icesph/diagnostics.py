@@ -138,8 +138,8 @@ class Diagnostics:
             values = self._probe_out.numpy()
             for k, probe in enumerate(self.probes):
                 out[probe.name] = float(values[k])
+        eps = state.particle_eps_p.numpy()[: m.solid_count] if (self.plastic or self.monitors) else None
         if self.plastic:
-            eps = state.particle_eps_p.numpy()[: m.solid_count]
             k = int(np.argmax(eps))
             out["eps_p_max"] = float(eps[k])
             for a in range(m.dim):
@@ -162,7 +162,7 @@ class Diagnostics:
         if self.monitors:
             ns = m.solid_count
             arrays = {"x": state.particle_x.numpy()[:ns], "v": state.particle_v.numpy()[:ns],
-                      "eps_p": state.particle_eps_p.numpy()[:ns], "stress": state.particle_stress.numpy()[:ns]}
+                      "eps_p": eps, "stress": state.particle_stress.numpy()[:ns]}
             for mon in self.monitors:
                 values = mon.sample(arrays)
                 out.update({c: float(values[c]) for c in mon.columns})

@@ -286,7 +286,8 @@ def main(argv=None) -> int:
     p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate",
                                       "winkler-convergence", "winkler-load", "sloping-structure", "first-break",
                                       "bending-fracture-energy"])
-    p.add_argument("--fracture-energy", type=float, default=2.94, help="bending-fracture-energy: G_f [J/m^2]")
+    p.add_argument("--fracture-energy", type=float,
+                   help="G_f [J/m^2]: bending-fracture-energy (default 2.94); first-break: soften by it")
     p.add_argument("--angles", nargs="+", type=float, help="first-break: slope angles [deg]")
     p.add_argument("--cases", nargs="+", default=["sloping-structure", "sloping-structure-31mpa"])
     p.add_argument("--runs", default="runs", help="sloping-structure: where the runs are kept")
@@ -304,13 +305,12 @@ def main(argv=None) -> int:
     elif a.study == "winkler-convergence":
         winkler_convergence(a.spacings or [0.0066667, 0.005, 0.0033333], Path(a.out), a.device)
     elif a.study == "bending-fracture-energy":
-        bending_fracture_energy(a.spacings or [0.00875, 0.004375], a.fracture_energy, (a.speeds or [0.02])[0],
+        bending_fracture_energy(a.spacings or [0.00875, 0.004375], a.fracture_energy or 2.94, (a.speeds or [0.02])[0],
                                 a.travel, Path(a.out), a.device)
     elif a.study == "winkler-load":
         winkler_load(Path(a.out), a.device)
     elif a.study == "first-break":
-        gf = a.fracture_energy if "--fracture-energy" in (argv if argv is not None else sys.argv) else None
-        first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device, gf)
+        first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device, a.fracture_energy)
     elif a.study == "sloping-structure":
         sloping_structure(a.cases, Path(a.out), a.device, Path(a.runs), a.reuse)
     elif a.study == "bending-rate":

@@ -10,7 +10,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["plot_run", "plot_plastic_strain"]
+__all__ = ["plot_run", "plot_plastic_strain", "save_figure", "plt"]
+
+
+def save_figure(fig, path: str | Path, dpi: int = 120) -> Path:
+    """Lay out, write and close ``fig``; returns ``path``."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return Path(path)
 
 
 def plot_run(out_dir: str | Path, series: dict[str, np.ndarray], probes, reference=None, reference_label="reference"):
@@ -27,11 +35,7 @@ def plot_run(out_dir: str | Path, series: dict[str, np.ndarray], probes, referen
         ax.set_ylabel(f"{probe.name} [m]")
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.tight_layout()
-        path = out_dir / f"{probe.name}.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+        written.append(save_figure(fig, out_dir / f"{probe.name}.png"))
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(t, series["kinetic_energy"], label="kinetic")
     ax.plot(t, series["strain_energy"], label="strain")
@@ -40,11 +44,7 @@ def plot_run(out_dir: str | Path, series: dict[str, np.ndarray], probes, referen
     ax.set_ylabel("energy [J] (per metre in 2D)")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    path = out_dir / "energy.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    written.append(path)
+    written.append(save_figure(fig, out_dir / "energy.png"))
     return written
 
 
@@ -76,8 +76,4 @@ def plot_plastic_strain(run_dir: str | Path, softened_strain: float, figsize=(10
     ax.set_title(f"t = {time:.4g} s")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    fig.tight_layout()
-    out = run_dir / "plastic_strain.png"
-    fig.savefig(out, dpi=150)
-    plt.close(fig)
-    return out
+    return save_figure(fig, run_dir / "plastic_strain.png", dpi=150)

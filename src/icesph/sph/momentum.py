@@ -100,10 +100,11 @@ def momentum_kernel(F, kernel_correction: bool):
                     fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj
             acc += fij
             if j < solid_count:
-                dz = -wp.dot(xij, p.up)
-                if dz > F(0.5) * p.cell and dz < F(1.5) * p.cell:
-                    if wp.length(-xij - dz * p.up) < F(0.5) * p.cell:
-                        covered = 1
+                if p.water_on != 0:
+                    dz = -wp.dot(xij, p.up)
+                    if dz > F(0.5) * p.cell and dz < F(1.5) * p.cell:
+                        if wp.length(-xij - dz * p.up) < F(0.5) * p.cell:
+                            covered = 1
                 vij = vi - (v[j] + half_dt * a[j])
                 vr = wp.dot(vij, xij)
                 if vr < F(0.0):

@@ -266,11 +266,8 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
 
 def postprocess(run_dir, series, cfg) -> list[Path]:
     """Plots: the ice load against time with the breaking events and the mean load per cycle (Fig. 11),
-    the sheet's front against time, and the last snapshot coloured by plastic strain (Fig. 10)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    and the last snapshot coloured by plastic strain (Fig. 10)."""
+    from ...io.plots import plot_plastic_strain, plt, save_figure
 
     run_dir = Path(run_dir)
     written = []
@@ -291,12 +288,7 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     ax.set_ylabel("ice load per metre [N/m]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    written.append(run_dir / "ice_load.png")
-    fig.savefig(written[-1], dpi=120)
-    plt.close(fig)
-
-    from ...io.plots import plot_plastic_strain
+    written.append(save_figure(fig, run_dir / "ice_load.png"))
 
     mat = material_from_config(cfg.material)
     xlim = (-cfg.setup.structure_depth / _geometry(cfg)["tan_a"] - cfg.setup.structure_width, 4 * characteristic(cfg))

@@ -230,10 +230,7 @@ def crack_position(snap, softened_strain: float) -> float:
 def postprocess(run_dir, series, cfg) -> list[Path]:
     """Plots: flexural stress against time and against deflection (with beam theory), and the particles of
     the last snapshot coloured by accumulated plastic strain."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ...io.plots import plot_plastic_strain, plt, save_figure
 
     run_dir = Path(run_dir)
     written = []
@@ -248,10 +245,7 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     ax.set_ylabel("flexural stress 3FS/(2bH²) [MPa]")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    written.append(run_dir / "flexural_stress_time.png")
-    fig.savefig(written[-1], dpi=120)
-    plt.close(fig)
+    written.append(save_figure(fig, run_dir / "flexural_stress_time.png"))
 
     _, h, _ = _geometry(cfg)
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -265,13 +259,7 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     ax.set_ylabel("flexural stress [MPa]")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    written.append(run_dir / "flexural_stress_deflection.png")
-    fig.savefig(written[-1], dpi=120)
-    plt.close(fig)
-
-    from ...io.plots import plot_plastic_strain
-
+    written.append(save_figure(fig, run_dir / "flexural_stress_deflection.png"))
     path = plot_plastic_strain(run_dir, mat.softened_strain)
     if path is not None:
         written.append(path)

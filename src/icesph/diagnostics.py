@@ -3,7 +3,11 @@ r"""Quantities recorded at output steps (never inside the step): energies and ma
 Kinetic energy :math:`\sum_i \tfrac12 m_i |v_i|^2` and strain energy :math:`\sum_i V_i w(\sigma_i)` over the
 solid, with :math:`V_i = m_i/\rho_i` (the strain energy includes the strained clamp particles) and the material's strain energy density :math:`w` [J] (per metre in
 2D). A probe follows the material point that starts at its point: the displacement of the solid particles
-within the kernel support of that point, weighted by :math:`W(|X_j - X_p|)` in the reference configuration.
+within the kernel support of that point, interpolated by a linear moving-least-squares fit with the weights
+:math:`W(|X_j - X_p|)` in the reference configuration (:func:`probe_weights`). The fit is exact for a linear
+displacement field, so a probe on a free end is not biased towards the interior, as a kernel-weighted mean
+(Shepard) would be: at the cantilever's tip that mean reads the deflection about one spacing in from the end,
+1 to 2% short.
 """
 
 
@@ -17,7 +21,21 @@ from .sph.kernel_function import kernel_value
 from .state import Model, State
 from .types import mat_type, numpy_dtype, vec_type
 
-__all__ = ["Diagnostics"]
+__all__ = ["Diagnostics", "probe_weights"]
+
+
+def probe_weights(offsets: np.ndarray, kernel: np.ndarray) -> np.ndarray:
+    """Weights c_j with sum_j c_j u_j = a, where u(X) ~ a + b . (X - X_p) is the least-squares fit with the
+    weights ``kernel`` to the neighbours at ``offsets`` = X_j - X_p ((n, dim)). They sum to 1 and reproduce
+    any linear field; with neighbours that do not span the space, the kernel-weighted mean instead."""
+    offsets = np.asarray(offsets, float)
+    kernel = np.asarray(kernel, float)
+    basis = np.hstack([np.ones((len(offsets), 1)), offsets])
+    moment = (basis * kernel[:, None]).T @ basis
+    if np.linalg.cond(moment) > 1.0e10:
+        return kernel / kernel.sum()
+    first = np.linalg.solve(moment, np.eye(len(moment))[0])
+    return kernel * (basis @ first)
 
 
 @functools.cache
@@ -96,7 +114,7 @@ class Diagnostics:
                 raise ValueError(f"probe {probe.name!r} at {probe.point} has no solid particle within 2h")
             w = np.array([kernel_value(model.dim, r, h) for r in d[near]])
             idx.extend(near.tolist())
-            wts.extend((w / w.sum()).tolist())
+            wts.extend(probe_weights(x0[near, : model.dim] - np.asarray(probe.point, float)[: model.dim], w).tolist())
             starts.append(len(idx))
         self._start = wp.array(np.array(starts, dtype=np.int32), dtype=wp.int32, device=dev)
         self._index = wp.array(np.array(idx, dtype=np.int32), dtype=wp.int32, device=dev)

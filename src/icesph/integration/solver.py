@@ -57,7 +57,8 @@ class SolverOptions:
     max_neighbors: capacity of each particle's neighbour list (None: from h/dx and the dimension);
     kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix;
     neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step);
-    water: the water the ice floats in (:class:`icesph.water.Water`; None: none), which needs gravity.
+    water: the water the ice floats in (:class:`icesph.water.Water`; None: none), which needs gravity;
+    hourglass: coefficient zeta of the hourglass control (:mod:`icesph.sph.momentum`; 0: off).
     """
 
     cfl: float = 0.3
@@ -72,6 +73,7 @@ class SolverOptions:
     kernel_correction: bool = True
     neighbor_skin: float = 0.2
     water: Water | None = None
+    hourglass: float = 0.0
 
 
 def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0) -> float:
@@ -111,6 +113,9 @@ class Solver:
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
+        #: the hourglass control's accumulated acceleration [m/s^2] and each particle's shear stiffness [Pa]
+        self.hourglass = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
+        self.shear_stiffness = wp.zeros(n, dtype=F, device=dev)
         self.unstable = wp.zeros(1, dtype=wp.int32, device=dev)
         #: 1 where an ice particle's top face, when it is the top of the ice, stays dry below the water level
         #: (:mod:`icesph.water.forces`); set by :meth:`set_dry_top`
@@ -122,7 +127,7 @@ class Solver:
         self._rates = rates_kernel(model.dim, F, options.velocity_gradient, options.kernel_correction)
         self._constitutive = constitutive_kernel(model.dim, F, self._material_device)
         self._dummy = dummy_stress_kernel(model.dim, F)
-        self._momentum = momentum_kernel(F, options.kernel_correction)
+        self._momentum = momentum_kernel(F, options.kernel_correction, options.hourglass > 0.0)
         self._body_motion = body_motion_kernel(F)
         self._body_impulse = body_impulse_kernel(F, options.kernel_correction)
         #: impulse of the ice on each body particle since the last reset [N s] (per metre in 2D)
@@ -146,6 +151,7 @@ class Solver:
         p.stress_eps = F(options.stress_eps)
         p.stress_n = options.stress_n
         p.xsph_eps = F(options.xsph_eps)
+        p.hourglass = F(options.hourglass)
         p.dt = F(dt)
         p.gravity = vec_type(F)(*[F(g) for g in options.gravity])
         p.load_t_start = F(model.load_window[0])
@@ -190,7 +196,7 @@ class Solver:
             self._constitutive, m.strained_count,
             [s_in.particle_stress, s_in.particle_eps_p, self.grad_v, s_out.particle_rho, params,
              self._material_params],
-            [s_out.particle_stress, s_out.particle_eps_p, self.art_stress],
+            [s_out.particle_stress, s_out.particle_eps_p, self.art_stress, self.shear_stiffness],
             offset=0,
         )
 
@@ -209,8 +215,9 @@ class Solver:
             self._momentum, m.solid_count,
             [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
              self.art_stress, self.correction, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
-             m.solid_count, self.F(kick), self.speed_limit, self.params],
-            [s_out.particle_v, s_out.particle_a, step_out, self.unstable],
+             self.grad_v, self.shear_stiffness, m.solid_count, m.strained_count, self.F(kick), self.speed_limit,
+             self.params],
+            [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass],
             offset=0,
         )
         plan.add(

@@ -321,9 +321,15 @@ def drucker_prager_device(F):
     def energy_density(sigma: M, mp: Params) -> F:
         return obj.elastic_energy(sigma, mp.shear_modulus, mp.bulk_modulus)
 
+    @wp.func
+    def shear_stiffness(eps_p: F, mp: Params) -> F:
+        """G times the fraction of the cohesion left, c / c0: intact ice has its full shear modulus, a crack
+        (c = c_R = 0) none, so the hourglass control does not hold a crack shut [Pa]."""
+        return mp.shear_modulus * cohesion_at(eps_p, mp) / mp.cohesion
+
     return DeviceFunctions(
         Params=Params, update=update, energy_density=energy_density, return_map=return_map,
-        yield_function=yield_function, cohesion_at=cohesion_at,
+        yield_function=yield_function, cohesion_at=cohesion_at, shear_stiffness=shear_stiffness,
     )
 
 

@@ -95,4 +95,10 @@ def elastic_device(F):
     def energy_density(sigma: M, p: Params) -> F:
         return obj.elastic_energy(sigma, p.shear_modulus, p.bulk_modulus)
 
-    return DeviceFunctions(Params=Params, update=update, energy_density=energy_density)
+    @wp.func
+    def shear_stiffness(eps_p: F, p: Params) -> F:
+        """The shear modulus the material still has (the hourglass control's stiffness) [Pa]."""
+        return p.shear_modulus
+
+    return DeviceFunctions(Params=Params, update=update, energy_density=energy_density,
+                           shear_stiffness=shear_stiffness)

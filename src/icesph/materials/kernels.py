@@ -2,7 +2,8 @@
 
 The material is a small pure function ``update(sigma, eps_p, grad_v, dt, params) -> (sigma, eps_p)``; this launcher owns
 the array indexing, so laws never see a neighbour loop. It also forms the artificial stress of each solid
-particle from its new stress, which the momentum pass needs.
+particle from its new stress, and the shear stiffness the material has left (for the hourglass control of
+:mod:`icesph.sph.momentum`), which the momentum pass needs.
 """
 
 import functools
@@ -22,6 +23,7 @@ def constitutive_kernel(dim: int, F, material_device):
     P = sph_params_type(F)
     art = artificial_stress_func(dim, F)
     update = material_device.update
+    shear_stiffness = material_device.shear_stiffness
     Params = material_device.Params
 
     @wp.kernel(module="unique")
@@ -37,11 +39,14 @@ def constitutive_kernel(dim: int, F, material_device):
         sigma_out: wp.array(dtype=M),
         eps_p_out: wp.array(dtype=F),
         art_stress: wp.array(dtype=M),
+        stiffness: wp.array(dtype=F),
     ):
         i = wp.tid() + tid_offset
         s, e = update(sigma[i], eps_p[i], grad_v[i], p.dt, mp)
         sigma_out[i] = s
         eps_p_out[i] = e
+        if p.hourglass > F(0.0):
+            stiffness[i] = shear_stiffness(e, mp)
         if p.stress_eps > F(0.0):
             art_stress[i] = art(s, rho_new[i], p.stress_eps)
 

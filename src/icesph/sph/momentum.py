@@ -36,7 +36,7 @@ __all__ = ["momentum_kernel"]
 
 
 @functools.cache
-def momentum_kernel(F, kernel_correction: bool):
+def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
@@ -60,7 +60,10 @@ def momentum_kernel(F, kernel_correction: bool):
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         step_in: wp.array(dtype=wp.int32),
+        grad_v: wp.array(dtype=M),
+        stiffness: wp.array(dtype=F),
         solid_count: int,
+        strained_count: int,
         kick: F,
         speed_limit: F,
         p: P,
@@ -69,6 +72,7 @@ def momentum_kernel(F, kernel_correction: bool):
         a_out: wp.array(dtype=V),
         step_out: wp.array(dtype=wp.int32),
         unstable: wp.array(dtype=wp.int32),
+        hg: wp.array(dtype=V),
     ):
         i = wp.tid() + tid_offset
         if i == 0:
@@ -80,6 +84,12 @@ def momentum_kernel(F, kernel_correction: bool):
         si = own_term(sigma[i], rhoi, correction[i])
         ri = art_stress[i]
         acc = V()
+        hg_rate = V()
+        li = M()
+        gi = F(0.0)
+        if wp.static(hourglass):
+            li = grad_v[i]
+            gi = stiffness[i]
         covered = int(0)  # an ice particle sits right above this one (its top face is not the sheet's top)
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
@@ -99,6 +109,13 @@ def momentum_kernel(F, kernel_correction: bool):
                     # frictionless, unilateral contact with a body: keep the push along its normal
                     fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj
             acc += fij
+            if wp.static(hourglass):
+                if j < strained_count:
+                    # the part of the pair's relative velocity that the two velocity gradients do not
+                    # predict (zero for any quadratic velocity field): a zig-zag (hourglass) mode
+                    e = vi - (v[j] + half_dt * a[j]) - (F(0.5) * (li + grad_v[j])) * xij
+                    gij = wp.min(gi, stiffness[j])
+                    hg_rate += (mass[j] * gij / (rhoi * rhoj) * kern.dwdr(r, p.inv_h, p.kernel_norm) / r) * e
             if j < solid_count:
                 if p.water_on != 0:
                     dz = -wp.dot(xij, p.up)
@@ -111,6 +128,15 @@ def momentum_kernel(F, kernel_correction: bool):
                     mu = p.h * vr / (r * r + F(0.01) * p.h * p.h)
                     pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
                     acc -= (mass[j] * pi_ij) * gradw
+        if wp.static(hourglass):
+            # accumulate zeta G lap(u) of the unpredicted displacement, turning with the particle's spin
+            # (kick = 0 is the priming force evaluation, which must not advance it)
+            h_new = hg[i]
+            if kick > F(0.0):
+                spin = F(0.5) * (li - wp.transpose(li))
+                h_new = h_new + p.dt * (F(2.0) * p.hourglass * hg_rate + spin * h_new)
+                hg[i] = h_new
+            acc += h_new
         acc += p.gravity
         acc += water_acceleration(xi, vi, rhoi, p.water_on, p.water_level, p.water_density, p.up, p.g_mag,
                                   p.cell, p.drag_linear, p.drag_quadratic, p.current)

@@ -20,7 +20,8 @@ import math
 
 import numpy as np
 
-__all__ = ["beta_l", "tip_deflection", "first_period", "static_tip_deflection"]
+__all__ = ["beta_l", "tip_deflection", "first_period", "static_tip_deflection", "timoshenko_modes",
+           "timoshenko_tip_deflection", "timoshenko_static_tip_deflection", "timoshenko_first_period"]
 
 
 def beta_l(count: int) -> np.ndarray:
@@ -66,3 +67,126 @@ def tip_deflection(t, *, length, thickness, density, youngs_modulus, poisson_rat
     loaded = 1.0 - np.cos(omega * t)
     after = np.cos(omega * (t - duration)) - np.cos(omega * t)
     return np.sum(amp * np.where(t <= duration, loaded, after), axis=-1)
+
+
+# -- Timoshenko beam ------------------------------------------------------------------------------------
+#
+# Free vibration w(x) e^{i omega t}, rotation psi(x), shear force Q = kappa G A (w' - psi), moment M = E' I psi':
+#     w' = psi + Q / (kappa G A),  psi' = M / (E' I),  Q' = -mu omega^2 w,  M' = -Q - rho I omega^2 psi,
+# a constant-coefficient system z' = A(omega) z, z = (w, psi, Q, M), so z(x) = exp(A x) z(0). Clamped at
+# x = 0 (w = psi = 0), free at L (Q = M = 0): omega is a natural frequency when the (Q, M) block of
+# exp(A L) acting on (Q(0), M(0)) is singular. The modes are orthogonal with the mass
+# int (mu w_m w_n + rho I psi_m psi_n) dx, and a tip force P(t) drives mode n with phi_n(L) P(t) / m_n.
+
+
+def _expm(a: np.ndarray) -> np.ndarray:
+    """exp(a) of a small matrix by scaling and squaring of its Taylor series (numpy has no expm)."""
+    norm = float(np.abs(a).sum(axis=1).max())
+    squarings = max(0, int(math.ceil(math.log2(norm))) + 1) if norm > 0.5 else 0
+    b = a / 2.0**squarings
+    term = np.eye(a.shape[0])
+    out = term.copy()
+    for k in range(1, 30):
+        term = term @ b / k
+        out = out + term
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
+def _timoshenko_constants(thickness, density, youngs_modulus, poisson_ratio, shear_factor):
+    e_ps = youngs_modulus / (1.0 - poisson_ratio**2)
+    g = youngs_modulus / (2.0 * (1.0 + poisson_ratio))
+    inertia = thickness**3 / 12.0
+    return dict(ei=e_ps * inertia, kga=shear_factor * g * thickness, mu=density * thickness,
+                rho_i=density * inertia)
+
+
+def _system(omega: float, c: dict) -> np.ndarray:
+    w2 = omega * omega
+    return np.array([
+        [0.0, 1.0, 1.0 / c["kga"], 0.0],
+        [0.0, 0.0, 0.0, 1.0 / c["ei"]],
+        [-c["mu"] * w2, 0.0, 0.0, 0.0],
+        [0.0, -c["rho_i"] * w2, -1.0, 0.0],
+    ])
+
+
+def _free_end_determinant(omega: float, length: float, c: dict) -> float:
+    t = _expm(_system(omega, c) * length)
+    return float(np.linalg.det(t[2:, 2:]))
+
+
+def timoshenko_modes(*, length, thickness, density, youngs_modulus, poisson_ratio, modes=8, shear_factor=5.0 / 6.0,
+                     points=2001):
+    """The first ``modes`` clamped-free Timoshenko modes (plane strain: E' = E / (1 - nu^2), shear factor
+    kappa, rotary inertia included). Returns (omega [rad/s], tip value phi_n(L), modal mass m_n [kg/m])."""
+    c = _timoshenko_constants(thickness, density, youngs_modulus, poisson_ratio, shear_factor)
+    # bracket the roots on a grid fine against the Euler-Bernoulli spacing, then bisect
+    eb, _ = _omega(length, thickness, density, youngs_modulus, poisson_ratio, modes + 1)
+    grid = np.linspace(0.2 * eb[0], 1.02 * eb[-1], 40 * (modes + 1))
+    vals = [_free_end_determinant(w, length, c) for w in grid]
+    roots = []
+    for a, b, fa, fb in zip(grid, grid[1:], vals, vals[1:]):
+        if fa == 0.0 or fa * fb < 0.0:
+            for _ in range(80):
+                m = 0.5 * (a + b)
+                fm = _free_end_determinant(m, length, c)
+                if fa * fm <= 0.0:
+                    b = m
+                else:
+                    a, fa = m, fm
+            roots.append(0.5 * (a + b))
+        if len(roots) == modes:
+            break
+    x = np.linspace(0.0, length, points)
+    step = x[1] - x[0]
+    omegas, tips, masses = [], [], []
+    for omega in roots:
+        a = _system(omega, c)
+        t_end = _expm(a * length)
+        # (Q(0), M(0)) in the null space of the free-end block
+        _, _, vt = np.linalg.svd(t_end[2:, 2:])
+        z = np.concatenate([[0.0, 0.0], vt[-1]])
+        prop = _expm(a * step)
+        states = np.empty((points, 4))
+        for k in range(points):
+            states[k] = z
+            z = prop @ z
+        w, psi = states[:, 0], states[:, 1]
+        integrand = c["mu"] * w * w + c["rho_i"] * psi * psi
+        mass = float(np.sum(0.5 * (integrand[1:] + integrand[:-1])) * step)
+        omegas.append(omega)
+        tips.append(w[-1])
+        masses.append(mass)
+    return np.array(omegas), np.array(tips), np.array(masses)
+
+
+def timoshenko_static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, shear_factor=5.0 / 6.0):
+    """P L^3 / (3 E' I) + P L / (kappa G H): bending plus shear."""
+    g = youngs_modulus / (2.0 * (1.0 + poisson_ratio))
+    return (static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load)
+            + load * length / (shear_factor * g * thickness))
+
+
+def timoshenko_tip_deflection(t, *, length, thickness, density, youngs_modulus, poisson_ratio, load, duration,
+                              modes=8, shear_factor=5.0 / 6.0):
+    """Tip deflection w(L, t) [m] of the Timoshenko cantilever under a tip force P for 0 <= t <= duration.
+
+    Mode-acceleration form: the exact static deflection minus the modal oscillations, so the modes left
+    out miss only their (tiny) dynamic part."""
+    t = np.asarray(t, dtype=float)[..., None]
+    omega, tip, mass = timoshenko_modes(length=length, thickness=thickness, density=density,
+                                        youngs_modulus=youngs_modulus, poisson_ratio=poisson_ratio, modes=modes,
+                                        shear_factor=shear_factor)
+    amp = load * tip * tip / (mass * omega**2)
+    static = timoshenko_static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, shear_factor)
+    loaded = static - np.sum(amp * np.cos(omega * t), axis=-1)
+    after = np.sum(amp * (np.cos(omega * (t - duration)) - np.cos(omega * t)), axis=-1)
+    return np.where(t[..., 0] <= duration, loaded, after)
+
+
+def timoshenko_first_period(length, thickness, density, youngs_modulus, poisson_ratio, shear_factor=5.0 / 6.0) -> float:
+    omega, _, _ = timoshenko_modes(length=length, thickness=thickness, density=density, youngs_modulus=youngs_modulus,
+                                   poisson_ratio=poisson_ratio, modes=1, shear_factor=shear_factor, points=3)
+    return 2.0 * math.pi / float(omega[0])

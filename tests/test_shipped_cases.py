@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from icesph.analysis import oscillation_period, relative_l2
-from icesph.cases.cantilever.reference import first_period, static_tip_deflection, tip_deflection
+from icesph.cases.cantilever.reference import (first_period, static_tip_deflection, timoshenko_first_period,
+                                               timoshenko_tip_deflection, tip_deflection)
 from icesph.cases.oscillating_plate import theory_period
 from icesph.cases.registry import case_module
 from icesph.config import load_case
@@ -30,29 +31,29 @@ def plate_runs(tmp_path_factory):
     out = {}
     for dx in (0.004, 0.002):
         # the linear regime of the theory: V_f = 0.005 (a tip amplitude of 6% of L; the shipped V_f = 0.05 swings
-        # the tip by 58% of L, where the linear period no longer holds). The artificial stress, which guards
-        # against the tensile instability at large tension, is off at this amplitude.
+        # the tip by 58% of L, where the linear period no longer holds)
         cfg, res = _run("oscillating-plate", tmp, [f"numerics.spacing={dx}", "time.end_time=0.36",
-                                                   "setup.velocity_fraction=0.005",
-                                                   "numerics.artificial_stress_epsilon=0.0"], tag=str(dx))
+                                                   "setup.velocity_fraction=0.005"], tag=str(dx))
         out[dx] = (cfg, res)
     return out
 
 
-def test_plate_period_converges_as_spacing_halves(plate_runs):
-    # Thin-plate theory (plane strain): T = 2 pi / omega, omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)).
-    # Halving dx must bring the period closer to theory.
-    errors = {}
+def test_plate_period_is_converged_and_near_theory(plate_runs):
+    # Thin-plate theory (plane strain): T = 2 pi / omega, omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)) -> 0.254 s.
+    # At 5 and at 10 particles through the thickness the period must lie within 2% of it: thin-plate theory
+    # leaves out shear and rotary inertia, which lengthen it by 0.85% at L/H = 10 (Timoshenko), and 1% is left
+    # for the discretisation. Halving the spacing must change it by less than 0.5% (converged). Without the
+    # hourglass control the periods are 22% and 16% long (docs/results/plate_convergence_vf0.005_hourglass0.md).
+    periods = {}
     for dx, (cfg, res) in plate_runs.items():
-        period = oscillation_period(res.series["time"], res.series["tip_y"])
-        errors[dx] = abs(period - theory_period(cfg)) / theory_period(cfg)
-    assert errors[0.002] < errors[0.004], errors
+        periods[dx] = oscillation_period(res.series["time"], res.series["tip_y"])
+        assert abs(periods[dx] / theory_period(cfg) - 1.0) < 0.02, (dx, periods[dx], theory_period(cfg))
+    assert abs(periods[0.002] / periods[0.004] - 1.0) < 0.005, periods
 
 
-@pytest.mark.xfail(strict=True, reason="measured period at dx = 0.002 m is 18% above thin-plate theory "
-                   "(the issue asks for 3%): see docs/validation.md")
-def test_plate_period_within_3_percent_at_shipped_resolution(plate_runs):
-    cfg, res = plate_runs[0.002]
+def test_plate_period_within_3_percent_at_shipped_resolution(tmp_path):
+    # The shipped case (V_f = 0.05, dx = 0.002 m) over 1.4 periods: its check, thin-plate theory within 3%.
+    cfg, res = _run("oscillating-plate", tmp_path, ["time.end_time=0.36", "time.snapshot_interval=1.0"], quick=False)
     checks = case_module("oscillating-plate").check(res.out_dir, res.series, cfg)
     assert all(c.passed for c in checks), checks
 
@@ -125,18 +126,22 @@ def _cantilever_error(cfg, res):
     params = dict(length=s.length, thickness=s.thickness, density=m.density, youngs_modulus=m.youngs_modulus,
                   poisson_ratio=m.poisson_ratio)
     t, y = res.series["time"], res.series["tip_y"]
-    window = t <= 2 * first_period(**params)
-    return relative_l2(y[window], tip_deflection(t[window], load=s.tip_load, duration=s.load_duration, **params))
+    window = t <= 2 * timoshenko_first_period(**params)
+    return relative_l2(y[window], timoshenko_tip_deflection(t[window], load=s.tip_load, duration=s.load_duration,
+                                                            **params))
 
 
-def test_cantilever_converges(cantilever_runs):
-    # The L2 error (paper's Er_p) over the first two periods must fall as the spacing is refined.
+def test_cantilever_is_close_to_timoshenko_even_when_coarse(cantilever_runs):
+    # The L2 error (paper's Er_p) over the first two periods against the Timoshenko modal solution, at 4 and 5
+    # particles through the thickness: below 0.045, which a first period 0.6% off would already exceed (the
+    # phase error over two periods dominates Er_p). Without the hourglass control the error is 0.6 or more at
+    # these spacings (docs/results/cantilever_convergence_hourglass0.md).
     e = {dx: _cantilever_error(*r) for dx, r in cantilever_runs.items()}
-    assert e[0.04] < e[0.05], e
+    assert all(v < 0.045 for v in e.values()), e
 
 
-@pytest.mark.xfail(strict=True, reason="quick cantilever (5 particles through the thickness) is far off in "
-                   "L2; the full-resolution figure is in docs/validation.md")
+@pytest.mark.xfail(strict=True, reason="at 5 particles through the thickness the first period is 0.8% long, an "
+                   "L2 error of 0.035; the shipped resolution's figure is in docs/validation.md")
 def test_cantilever_within_3_percent(cantilever_runs):
     cfg, res = cantilever_runs[0.04]
     assert _cantilever_error(cfg, res) < 0.03

@@ -1,7 +1,7 @@
 """Long validation runs of the shipped cases (not tests): resolution studies that write their tables.
 
-    python -m icesph.cases.validation plate-convergence [--spacings 0.004 0.002 0.001] [--out DIR]
-    python -m icesph.cases.validation cantilever-convergence [--spacings 0.05 0.04 0.025 0.02] [--out DIR]
+    python -m icesph.cases.validation plate-convergence [--spacings 0.004 0.002 0.001] [--hourglass Z] [--out DIR]
+    python -m icesph.cases.validation cantilever-convergence [--spacings 0.05 0.04 0.025 0.02] [--hourglass Z]
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
     python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
     python -m icesph.cases.validation winkler-load
@@ -39,45 +39,60 @@ def _write(out: Path, name: str, header: list[str], rows: list[list], note: str)
     print("\n".join(md))
 
 
-def plate_convergence(spacings, out: Path, velocity_fraction: float, end_time: float, device: str) -> None:
+def plate_convergence(spacings, out: Path, velocity_fraction: float, end_time: float, device: str,
+                      hourglass: float | None = None) -> None:
+    from .cantilever.reference import timoshenko_first_period
     from .oscillating_plate import theory_period
 
     rows = []
+    extra = [] if hourglass is None else [f"numerics.hourglass={hourglass}"]
     for dx in spacings:
         cfg = load_case("oscillating-plate", [f"numerics.spacing={dx}", f"time.end_time={end_time}",
                                               f"setup.velocity_fraction={velocity_fraction}",
-                                              "time.snapshot_interval=1.0"])
+                                              "time.snapshot_interval=1.0"] + extra)
         with tempfile.TemporaryDirectory() as tmp:
             res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
         period = oscillation_period(res.series["time"], res.series["tip_y"])
         ref = theory_period(cfg)
-        rows.append([dx, round(cfg.setup.thickness / dx), res.summary["particles"], period, ref,
-                     (period - ref) / ref, res.summary["wall_seconds"]])
-    _write(out, f"plate_convergence_vf{velocity_fraction:g}",
-           ["dx [m]", "particles through H", "particles", "period [s]", "thin-plate period [s]", "relative error",
-            "wall [s]"], rows,
-           f"Oscillating plate, V_f = {velocity_fraction:g}, simulated {end_time:g} s, shipped numerics otherwise.")
+        s, m = cfg.setup, cfg.material
+        timo = timoshenko_first_period(s.length, s.thickness, m.density, m.youngs_modulus, m.poisson_ratio)
+        rows.append([dx, round(cfg.setup.thickness / dx), res.summary["particles"], cfg.numerics.hourglass, period,
+                     ref, (period - ref) / ref, timo, (period - timo) / timo, res.summary["wall_seconds"]])
+    _write(out, f"plate_convergence_vf{velocity_fraction:g}" + ("" if hourglass is None else f"_hourglass{hourglass:g}"),
+           ["dx [m]", "particles through H", "particles", "hourglass zeta", "period [s]", "thin-plate period [s]",
+            "relative error", "Timoshenko period [s]", "error against Timoshenko", "wall [s]"], rows,
+           f"Oscillating plate, V_f = {velocity_fraction:g}, simulated {end_time:g} s, shipped numerics otherwise. "
+           "The Timoshenko period (shear factor 5/6, rotary inertia; icesph.cases.cantilever.reference) is for "
+           "context: the issue's reference is thin-plate theory.")
 
 
-def cantilever_convergence(spacings, out: Path, device: str) -> None:
-    from .cantilever.reference import tip_deflection
+def cantilever_convergence(spacings, out: Path, device: str, hourglass: float | None = None) -> None:
+    from .cantilever.reference import timoshenko_first_period, timoshenko_tip_deflection
 
     rows = []
+    extra = [] if hourglass is None else [f"numerics.hourglass={hourglass}"]
     for dx in spacings:
-        cfg = load_case("cantilever", [f"numerics.spacing={dx}", "time.snapshot_interval=2.0"])
+        cfg = load_case("cantilever", [f"numerics.spacing={dx}", "time.snapshot_interval=2.0"] + extra)
         with tempfile.TemporaryDirectory() as tmp:
             res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
         s, m = cfg.setup, cfg.material
+        beam = dict(length=s.length, thickness=s.thickness, density=m.density, youngs_modulus=m.youngs_modulus,
+                    poisson_ratio=m.poisson_ratio)
         t, y = res.series["time"], res.series["tip_y"]
-        ref = tip_deflection(t, length=s.length, thickness=s.thickness, density=m.density,
-                             youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio, load=s.tip_load,
-                             duration=s.load_duration)
-        rows.append([dx, round(s.thickness / dx), res.summary["solid_particles"], relative_l2(y, ref),
+        ref = timoshenko_tip_deflection(t, load=s.tip_load, duration=s.load_duration, **beam)
+        two = t <= 2.0 * timoshenko_first_period(**beam) + 1e-12
+        free = t > s.load_duration
+        rows.append([dx, round(s.thickness / dx), res.summary["solid_particles"], cfg.numerics.hourglass,
+                     relative_l2(y[two], ref[two]), relative_l2(y, ref),
+                     oscillation_period(t[free], y[free]), oscillation_period(t[free], ref[free]),
                      res.summary["wall_seconds"]])
-    _write(out, "cantilever_convergence", ["dx [m]", "particles through H", "N (solid particles)",
-                                           "Er_p over 0-2 s", "wall [s]"], rows,
+    _write(out, "cantilever_convergence" + ("" if hourglass is None else f"_hourglass{hourglass:g}"),
+           ["dx [m]", "particles through H", "N (solid particles)", "hourglass zeta", "Er_p over 2 periods",
+            "Er_p over 0-2 s", "free period [s]", "Timoshenko free period [s]", "wall [s]"], rows,
            "Cantilever (paper Sec. 5.1, Fig. 5): Er_p = sqrt(sum (h - h0)^2) / sqrt(sum h0^2) of the tip deflection "
-           "against the Euler-Bernoulli modal solution, t in [0, 2] s.")
+           "against the Timoshenko modal solution, over the first two periods (the check's window) and over "
+           "0-2 s; the free period is from the zero crossings after the load is released, of the run and of the "
+           "reference alike.")
 
 
 def bending_rate(spacings, speeds, travel: float, out: Path, device: str) -> None:
@@ -296,12 +311,14 @@ def main(argv=None) -> int:
     p.add_argument("--travel", type=float, default=0.0009, help="bending-rate: bearing travel [m]")
     p.add_argument("--spacings", nargs="+", type=float)
     p.add_argument("--velocity-fraction", type=float, default=0.005)
+    p.add_argument("--hourglass", type=float, help="plate/cantilever-convergence: numerics.hourglass (default: the case's)")
     p.add_argument("--end-time", type=float, default=0.62)
     p.add_argument("--device", default="cpu")
     p.add_argument("--out", default="docs/results")
     a = p.parse_args(argv)
     if a.study == "plate-convergence":
-        plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time, a.device)
+        plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time, a.device,
+                          a.hourglass)
     elif a.study == "winkler-convergence":
         winkler_convergence(a.spacings or [0.0066667, 0.005, 0.0033333], Path(a.out), a.device)
     elif a.study == "bending-fracture-energy":
@@ -317,7 +334,7 @@ def main(argv=None) -> int:
         bending_rate(a.spacings or [0.00875], a.speeds or [0.1, 0.05, 0.02, 0.01, 0.005], a.travel, Path(a.out),
                      a.device)
     else:
-        cantilever_convergence(a.spacings or [0.05, 0.04, 0.025, 0.02], Path(a.out), a.device)
+        cantilever_convergence(a.spacings or [0.05, 0.04, 0.025, 0.02], Path(a.out), a.device, a.hourglass)
     return 0
 
 

@@ -113,9 +113,11 @@ class Solver:
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
-        #: the hourglass control's accumulated acceleration [m/s^2] and each particle's shear stiffness [Pa]
+        #: the hourglass control's accumulated Laplacian of the unpredicted displacement [1/m] and each
+        #: particle's shear stiffness [Pa]
         self.hourglass = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
         self.shear_stiffness = wp.zeros(n, dtype=F, device=dev)
+        self.shear_stiffness_near = wp.zeros(n, dtype=F, device=dev)
         self.unstable = wp.zeros(1, dtype=wp.int32, device=dev)
         #: 1 where an ice particle's top face, when it is the top of the ice, stays dry below the water level
         #: (:mod:`icesph.water.forces`); set by :meth:`set_dry_top`
@@ -188,8 +190,10 @@ class Solver:
         plan.add(
             self._rates, m.particle_count,
             [s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
-             m.particle_body, m.body_velocity, m.particle_normal, s_in.particle_stress, self.art_stress, nb.count, nb.index, m.solid_count, m.strained_count, params],
-            [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction],
+             m.particle_body, m.body_velocity, m.particle_normal, s_in.particle_stress, self.art_stress, self.shear_stiffness, nb.count, nb.index,
+             m.solid_count, m.strained_count, params],
+            [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction,
+             self.shear_stiffness_near],
             offset=0,
         )
         plan.add(
@@ -215,7 +219,7 @@ class Solver:
             self._momentum, m.solid_count,
             [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
              self.art_stress, self.correction, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
-             self.grad_v, self.shear_stiffness, m.solid_count, m.strained_count, self.F(kick), self.speed_limit,
+             self.grad_v, self.shear_stiffness_near, m.particle_x0, s_in.particle_x, m.solid_count, m.strained_count, self.F(kick), self.speed_limit,
              self.params],
             [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass],
             offset=0,

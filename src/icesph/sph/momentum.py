@@ -62,6 +62,8 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
         step_in: wp.array(dtype=wp.int32),
         grad_v: wp.array(dtype=M),
         stiffness: wp.array(dtype=F),
+        x0: wp.array(dtype=V),
+        x_start: wp.array(dtype=V),
         solid_count: int,
         strained_count: int,
         kick: F,
@@ -110,12 +112,17 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
                     fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj
             acc += fij
             if wp.static(hourglass):
-                if j < strained_count:
+                x0ij = x0[i] - x0[j]
+                if j < strained_count and wp.dot(x0ij, x0ij) < p.support_sq:
                     # the part of the pair's relative velocity that the two velocity gradients do not
                     # predict (zero for any quadratic velocity field): a zig-zag (hourglass) mode
-                    e = vi - (v[j] + half_dt * a[j]) - (F(0.5) * (li + grad_v[j])) * xij
-                    gij = wp.min(gi, stiffness[j])
-                    hg_rate += (mass[j] * gij / (rhoi * rhoj) * kern.dwdr(r, p.inv_h, p.kernel_norm) / r) * e
+                    # on the positions the gradients were taken at (the start of the step), so that
+                    # e = 0 exactly for a linear field
+                    e = vi - (v[j] + half_dt * a[j]) - (F(0.5) * (li + grad_v[j])) * (x_start[i] - x_start[j])
+                    if gi > F(0.0):
+                        # a pair counts as much as its weaker particle is intact: a crack is no hourglass
+                        share = wp.min(gi, stiffness[j]) / gi
+                        hg_rate += (share * mass[j] / rhoj * kern.dwdr(r, p.inv_h, p.kernel_norm) / r) * e
             if j < solid_count:
                 if p.water_on != 0:
                     dz = -wp.dot(xij, p.up)
@@ -129,14 +136,15 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
                     pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
                     acc -= (mass[j] * pi_ij) * gradw
         if wp.static(hourglass):
-            # accumulate zeta G lap(u) of the unpredicted displacement, turning with the particle's spin
+            # accumulate lap(u) of the unpredicted displacement, turning with the particle's spin; the
+            # acceleration is 2 zeta G_i / rho_i times it, G_i the shear stiffness particle i has now
             # (kick = 0 is the priming force evaluation, which must not advance it)
             h_new = hg[i]
             if kick > F(0.0):
                 spin = F(0.5) * (li - wp.transpose(li))
-                h_new = h_new + p.dt * (F(2.0) * p.hourglass * hg_rate + spin * h_new)
+                h_new = h_new + p.dt * (hg_rate + spin * h_new)
                 hg[i] = h_new
-            acc += h_new
+            acc += (F(2.0) * p.hourglass * gi / rhoi) * h_new
         acc += p.gravity
         acc += water_acceleration(xi, vi, rhoi, p.water_on, p.water_level, p.water_density, p.up, p.g_mag,
                                   p.cell, p.drag_linear, p.drag_quadratic, p.current)

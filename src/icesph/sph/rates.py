@@ -30,6 +30,11 @@ moved with their body's prescribed velocity. Clamp particles (indices ``[solid_c
 also get a velocity gradient: they are solid material held at the body's motion, and their stress comes
 from their own deformation (see :mod:`icesph.boundaries`).
 
+For the hourglass control (:mod:`icesph.sph.momentum`) it also takes the least shear stiffness among a
+particle and its neighbours, and zero next to a body's dummy particles: the control is off within a
+support of a crack, so it neither holds a crack shut nor pulls across it, and off where a body touches,
+since there the velocity gradient leaves out the sliding along the body, which the control would then resist.
+
 A first-order kernel-gradient correction matrix
 :math:`B_i = \left(\sum_j V_j x_{ji} \otimes \nabla_i W_{ij}\right)^{-1}` is formed here too (the
 momentum pass may use it; it is the identity for a full, regular neighbourhood).
@@ -72,6 +77,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         normal: wp.array(dtype=V),
         sigma: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
+        stiffness: wp.array(dtype=F),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         solid_count: int,
@@ -83,6 +89,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         rho_out: wp.array(dtype=F),
         grad_v: wp.array(dtype=M),
         correction: wp.array(dtype=M),
+        stiffness_near: wp.array(dtype=F),
     ):
         i = wp.tid() + tid_offset
         half_dt = F(0.5) * p.dt
@@ -105,6 +112,10 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         lhs = M()
         nmat = M()
         bmat = M()
+        hg_on = p.hourglass > F(0.0) and i < strained_count
+        g_near = F(0.0)
+        if hg_on:
+            g_near = stiffness[i]
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
             xij = xi - x[j]
@@ -112,6 +123,11 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
             if r2 >= p.support_sq:
                 continue
             r = wp.sqrt(r2)
+            if hg_on:
+                if j < strained_count:
+                    g_near = wp.min(g_near, stiffness[j])
+                else:
+                    g_near = F(0.0)  # next to a body, whose contact the velocity gradient does not see as strain
             vj = V()
             is_solid = j < solid_count
             if is_solid:
@@ -168,6 +184,8 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
             if wp.static(not use_sfdi):
                 g = g * cinv
         grad_v[i] = g
+        if hg_on:
+            stiffness_near[i] = g_near
         if i < solid_count:
             rho_out[i] = rhoi + p.dt * rhoi * drho
             x_out[i] = xi + p.dt * (vi + p.xsph_eps * xsph)

@@ -1,12 +1,14 @@
 r"""Elastic cantilever under a transient tip load (paper Sec. 5.1).
 
 A beam of length L and thickness H, clamped at x = 0, carries a tip load P (per metre in 2D, downward)
-for :math:`t \le t_1` and none after. The reference is the modal superposition of the Euler-Bernoulli
-clamped-free modes with the plane-strain modulus :math:`E' = E/(1-\nu^2)` (see :mod:`.reference`).
+for :math:`t \le t_1` and none after. The reference is the modal superposition of the Timoshenko
+clamped-free modes (shear factor 5/6, rotary inertia) with the plane-strain modulus :math:`E' = E/(1-\nu^2)`
+(see :mod:`.reference`); at L/H = 10 its first period is 0.85% longer than Euler-Bernoulli's, which over two
+periods is an L2 difference of 0.043, more than the tolerance, so the thinner theory would not do.
 
 The paper gives E = 3.0e7 (the unit is garbled) and nu = 0.3 but no geometry; ours: L = 2 m, H = 0.2 m
 (L/H = 10, so shear adds under 1% to the static deflection), rho = 1000 kg/m^3, E = 1.0e8 Pa, nu = 0.3,
-P = 1000 N/m for 0.5 s. The first period is 0.374 s and the static tip deflection 0.036 m (1.8% of L: small
+P = 1000 N/m for 0.5 s. The first period is 0.377 s and the static tip deflection 0.037 m (1.8% of L: small
 enough for linear theory).
 """
 
@@ -23,7 +25,7 @@ from ...builder import lattice_box
 from ...config.base import Strict
 from ...state import Body
 from ..common import CaseBuild, CheckResult, Probe
-from .reference import first_period, tip_deflection
+from .reference import timoshenko_first_period, timoshenko_tip_deflection
 
 __all__ = ["Setup", "build", "check", "QUICK"]
 
@@ -59,22 +61,23 @@ def build(cfg, builder) -> CaseBuild:
     params = _beam(cfg)
 
     def reference(t):
-        return {"tip_y": tip_deflection(np.asarray(t), **params)}
+        return {"tip_y": timoshenko_tip_deflection(np.asarray(t), **params)}
 
     return CaseBuild(
         probes=[Probe("tip_y", (s.length, 0.0, 0.0), 1)], reference=reference,
-        reference_label="Euler-Bernoulli modal superposition",
+        reference_label="Timoshenko modal superposition",
     )
 
 
 def check(run_dir, series, cfg) -> list[CheckResult]:
-    """L2 error of ``tip_y`` over the first two periods against the modal solution, within 3%."""
+    """L2 error of ``tip_y`` over the first two periods against the Timoshenko modal solution, within 3%."""
     params = _beam(cfg)
-    t_end = 2.0 * first_period(**{k: params[k] for k in ("length", "thickness", "density", "youngs_modulus", "poisson_ratio")})
+    t_end = 2.0 * timoshenko_first_period(
+        **{k: params[k] for k in ("length", "thickness", "density", "youngs_modulus", "poisson_ratio")})
     t, y = series["time"], series["tip_y"]
     window = t <= t_end + 1e-12
     if t[-1] < t_end * 0.999:
         return [CheckResult("L2 error of tip_y, 2 periods [-]", float("nan"), 0.0,
                             f"run shorter than {t_end:.3g} s", False)]
-    err = relative_l2(y[window], tip_deflection(t[window], **params))
-    return [CheckResult("L2 error of tip_y, 2 periods [-]", err, 0.0, "<= 0.03 (modal solution)", err <= 0.03)]
+    err = relative_l2(y[window], timoshenko_tip_deflection(t[window], **params))
+    return [CheckResult("L2 error of tip_y, 2 periods [-]", err, 0.0, "<= 0.03 (Timoshenko modes)", err <= 0.03)]

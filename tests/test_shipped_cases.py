@@ -134,7 +134,7 @@ def _cantilever_error(cfg, res):
 def test_cantilever_is_close_to_timoshenko_even_when_coarse(cantilever_runs):
     # The L2 error (paper's Er_p) over the first two periods against the Timoshenko modal solution, at 4 and 5
     # particles through the thickness: below 0.045, which a first period 0.6% off would already exceed (the
-    # phase error over two periods dominates Er_p). Without the hourglass control the error is 0.6 or more at
+    # phase error over two periods dominates Er_p). Without the hourglass control the error is 0.8 or more at
     # these spacings (docs/results/cantilever_convergence_hourglass0.md).
     e = {dx: _cantilever_error(*r) for dx, r in cantilever_runs.items()}
     assert all(v < 0.045 for v in e.values()), e

@@ -27,20 +27,18 @@ __all__ = ["body_impulse_kernel"]
 
 
 @functools.cache
-def body_impulse_kernel(F, kernel_correction: bool):
+def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
-    own_term, pair_tensor = pair_terms(F, kernel_correction)
+    _, pair_tensor = pair_terms(F, kernel_correction, artificial)
 
     @wp.kernel(module="unique")
     def body_impulse(
         tid_offset: int,
         x: wp.array(dtype=V),
-        rho: wp.array(dtype=F),
-        sigma: wp.array(dtype=M),
+        stress_term: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
-        correction: wp.array(dtype=M),
         mass: wp.array(dtype=F),
         normal: wp.array(dtype=V),
         nbr_count: wp.array(dtype=wp.int32),
@@ -52,9 +50,10 @@ def body_impulse_kernel(F, kernel_correction: bool):
     ):
         i = wp.tid() + tid_offset
         xi = x[i]
-        rhoi = rho[i]
-        si = own_term(sigma[i], rhoi, correction[i])
-        ri = art_stress[i]
+        si = stress_term[i]
+        ri = M()
+        if wp.static(artificial):
+            ri = art_stress[i]
         ni = normal[i]
         frictionless = wp.dot(ni, ni) > F(0.0)
         acc = V()
@@ -67,9 +66,11 @@ def body_impulse_kernel(F, kernel_correction: bool):
             if r2 >= p.support_sq:
                 continue
             r = wp.sqrt(r2)
-            w = kern.w(r, p.inv_h, p.kernel_norm)
+            w = F(0.0)
+            if wp.static(artificial):
+                w = kern.w(r, p.inv_h, p.kernel_norm)
             gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
-            t = pair_tensor(si, ri, sigma[j], rho[j], correction[j], art_stress[j], w, p)
+            t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
             fij = mass[j] * (t * gradw)
             if frictionless:
                 # the same projection as the momentum pass gives the ice (-ni: the push on the body)

@@ -3,7 +3,8 @@ r"""Dummy-particle stress by interpolation from the solid (paper Eq. 9).
 .. math::  \sigma_d = \frac{\sum_{j \in \text{solid}} \sigma_j W_{dj}}{\sum_{j \in \text{solid}} W_{dj}}
 
 Only solid neighbours (indices below ``solid_count``) contribute. A dummy particle with no solid neighbour keeps a zero stress. Its density is the reference density, its
-velocity its body's; its artificial stress is formed from the interpolated stress like a solid particle's.
+velocity its body's; its artificial stress is formed from the interpolated stress like a solid particle's, and
+its pair-force term :math:`S = \sigma/\rho^2` (:mod:`icesph.sph.pair`) here too.
 """
 
 import functools
@@ -37,6 +38,7 @@ def dummy_stress_kernel(dim: int, F):
         # outputs
         sigma: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
+        stress_term: wp.array(dtype=M),
     ):
         i = wp.tid() + tid_offset
         xi = x[i]
@@ -52,6 +54,7 @@ def dummy_stress_kernel(dim: int, F):
         if wsum > F(0.0):
             s = acc / wsum
         sigma[i] = s
+        stress_term[i] = s / (rho[i] * rho[i])  # S = sigma B / rho^2 with B = I: dummies enter uncorrected
         if p.stress_eps > F(0.0):
             art_stress[i] = art(s, rho[i], p.stress_eps)
 

@@ -195,25 +195,28 @@ def winkler_load(out: Path, device: str) -> None:
     the water model or of the solver makes the response depart from the linear closed form."""
     from . import floating_beam as fb
 
-    variants = [(4.34, 900.0, 33.0, 0.0), (52.0, 900.0, 33.0, 0.0), (52.0, 500.0, 44.0, 0.0), (52.0, 900.0, 33.0, 0.3)]
+    variants = [(4.34, 900.0, 33.0, 0.0, 0.0), (52.0, 900.0, 33.0, 0.0, 0.0), (52.0, 500.0, 44.0, 0.0, 0.0),
+                (52.0, 900.0, 33.0, 0.3, 0.0), (4.34, 900.0, 33.0, 0.0, 2.0), (52.0, 900.0, 33.0, 0.0, 2.0)]
     rows = []
-    for load, rho, drag, eps in variants:
+    for load, rho, drag, eps, zeta in variants:
         cfg = load_case("floating-beam", [f"setup.line_load={load}", f"material.density={rho}",
                                           f"water.drag_linear={drag}", f"numerics.artificial_stress_epsilon={eps}",
-                                          "time.snapshot_interval=0.8"])
+                                          f"numerics.hourglass={zeta}", "time.snapshot_interval=0.8"])
         with tempfile.TemporaryDirectory() as tmp:
             res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
         c = fb.check(res.out_dir, res.series, cfg)
         h = cfg.setup.thickness
         freeboard = h * (1.0 - rho / cfg.water.density)
-        rows.append([load, rho, freeboard, eps, c[0].measured, c[0].reference, c[0].measured / freeboard,
+        rows.append([load, rho, freeboard, eps, zeta, c[0].measured, c[0].reference, c[0].measured / freeboard,
                      (c[0].measured - c[0].reference) / c[0].reference,
                      (c[2].measured - c[2].reference) / c[0].reference])
     _write(out, "winkler_load",
-           ["line load [N/m]", "ice density [kg/m^3]", "freeboard [m]", "artificial stress eps", "w(0) [m]",
+           ["line load [N/m]", "ice density [kg/m^3]", "freeboard [m]", "artificial stress eps", "hourglass zeta",
+            "w(0) [m]",
             "Winkler w(0) [m]", "w(0) / freeboard", "error at 0 / w(0)", "error at 2 l_c / w(0)"], rows,
            "Floating beam (case floating-beam, 8 particles through h, 0.8 s) at two loads. The large load pushes "
-           "the top under water (three times the freeboard) with rho_i = 900, not with rho_i = 500.")
+           "the top under water (three times the freeboard) with rho_i = 900, not with rho_i = 500. The last two "
+           "rows have the hourglass control on (numerics.hourglass = 2, as the elastic validation cases).")
 
 
 def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = False) -> None:

@@ -113,6 +113,8 @@ class Solver:
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
+        #: S = sigma B / rho^2 of every particle at the last force evaluation (:mod:`icesph.sph.pair`)
+        self.stress_term = wp.zeros(n, dtype=mat_type(F), device=dev)
         #: the hourglass control's accumulated Laplacian of the unpredicted displacement [1/m] and each
         #: particle's shear stiffness [Pa]
         self.hourglass = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
@@ -126,12 +128,13 @@ class Solver:
             self.dry_top.fill_(1)
         self._scratch_step = wp.zeros(1, dtype=wp.int32, device=dev)
 
-        self._rates = rates_kernel(model.dim, F, options.velocity_gradient, options.kernel_correction)
-        self._constitutive = constitutive_kernel(model.dim, F, self._material_device)
+        artificial = options.stress_eps > 0.0
+        self._rates = rates_kernel(model.dim, F, options.velocity_gradient, options.kernel_correction, artificial)
+        self._constitutive = constitutive_kernel(model.dim, F, self._material_device, options.kernel_correction)
         self._dummy = dummy_stress_kernel(model.dim, F)
-        self._momentum = momentum_kernel(F, options.kernel_correction, options.hourglass > 0.0)
+        self._momentum = momentum_kernel(F, options.kernel_correction, options.hourglass > 0.0, artificial)
         self._body_motion = body_motion_kernel(F)
-        self._body_impulse = body_impulse_kernel(F, options.kernel_correction)
+        self._body_impulse = body_impulse_kernel(F, options.kernel_correction, artificial)
         #: impulse of the ice on each body particle since the last reset [N s] (per metre in 2D)
         self.body_impulse = wp.zeros(max(1, n - model.solid_count), dtype=vec_type(F), device=dev)
         self._graphs: dict = {}
@@ -190,7 +193,7 @@ class Solver:
         plan.add(
             self._rates, m.particle_count,
             [s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
-             m.particle_body, m.body_velocity, m.particle_normal, s_in.particle_stress, self.art_stress, self.shear_stiffness, nb.count, nb.index,
+             m.particle_body, m.body_velocity, m.particle_normal, self.stress_term, self.art_stress, self.shear_stiffness, nb.count, nb.index,
              m.solid_count, m.strained_count, params],
             [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction,
              self.shear_stiffness_near],
@@ -200,7 +203,8 @@ class Solver:
             self._constitutive, m.strained_count,
             [s_in.particle_stress, s_in.particle_eps_p, self.grad_v, s_out.particle_rho, params,
              self._material_params],
-            [s_out.particle_stress, s_out.particle_eps_p, self.art_stress, self.shear_stiffness],
+            [s_out.particle_stress, s_out.particle_eps_p, self.art_stress, self.shear_stiffness, self.correction,
+             self.stress_term],
             offset=0,
         )
 
@@ -212,13 +216,13 @@ class Solver:
         plan.add(
             self._dummy, m.dummy_count,
             [s_out.particle_x, s_out.particle_rho, nb.count, nb.index, m.solid_count, self.params],
-            [s_out.particle_stress, self.art_stress],
+            [s_out.particle_stress, self.art_stress, self.stress_term],
             offset=m.strained_count,
         )
         plan.add(
             self._momentum, m.solid_count,
-            [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, s_out.particle_stress,
-             self.art_stress, self.correction, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
+            [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, self.stress_term,
+             self.art_stress, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
              self.grad_v, self.shear_stiffness_near, m.particle_x0, s_in.particle_x, m.solid_count, m.strained_count, self.F(kick), self.speed_limit,
              self.params],
             [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass],
@@ -226,7 +230,7 @@ class Solver:
         )
         plan.add(
             self._body_impulse, m.particle_count - m.solid_count,
-            [s_out.particle_x, s_out.particle_rho, s_out.particle_stress, self.art_stress, self.correction,
+            [s_out.particle_x, self.stress_term, self.art_stress,
              m.particle_mass, m.particle_normal, nb.count, nb.index, m.solid_count, params],
             [self.body_impulse],
             offset=m.solid_count,

@@ -36,11 +36,11 @@ __all__ = ["momentum_kernel"]
 
 
 @functools.cache
-def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
+def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artificial: bool = True):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
-    own_term, pair_tensor = pair_terms(F, kernel_correction)
+    _, pair_tensor = pair_terms(F, kernel_correction, artificial)
     water_acceleration = water_forces(F)
 
     @wp.kernel(module="unique")
@@ -50,9 +50,8 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
         v: wp.array(dtype=V),
         a: wp.array(dtype=V),
         rho: wp.array(dtype=F),
-        sigma: wp.array(dtype=M),
+        stress_term: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
-        correction: wp.array(dtype=M),
         mass: wp.array(dtype=F),
         dry_top: wp.array(dtype=wp.int32),
         load: wp.array(dtype=V),
@@ -83,8 +82,10 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
         xi = x[i]
         vi = v[i] + half_dt * a[i]
         rhoi = rho[i]
-        si = own_term(sigma[i], rhoi, correction[i])
-        ri = art_stress[i]
+        si = stress_term[i]
+        ri = M()
+        if wp.static(artificial):
+            ri = art_stress[i]
         acc = V()
         hg_rate = V()
         li = M()
@@ -100,10 +101,13 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
             if r2 >= p.support_sq:
                 continue
             r = wp.sqrt(r2)
-            w = kern.w(r, p.inv_h, p.kernel_norm)
-            gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
+            w = F(0.0)
+            if wp.static(artificial):
+                w = kern.w(r, p.inv_h, p.kernel_norm)
+            dwdr_r = kern.dwdr(r, p.inv_h, p.kernel_norm) / r
+            gradw = dwdr_r * xij
             rhoj = rho[j]
-            t = pair_tensor(si, ri, sigma[j], rhoj, correction[j], art_stress[j], w, p)
+            t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
             fij = mass[j] * (t * gradw)
             if j >= solid_count:
                 nj = normal[j]
@@ -111,30 +115,31 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False):
                     # frictionless, unilateral contact with a body: keep the push along its normal
                     fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj
             acc += fij
-            if wp.static(hourglass):
-                x0ij = x0[i] - x0[j]
-                if j < strained_count and wp.dot(x0ij, x0ij) < p.support_sq:
-                    # the part of the pair's relative velocity that the two velocity gradients do not
-                    # predict (zero for any quadratic velocity field): a zig-zag (hourglass) mode
-                    # on the positions the gradients were taken at (the start of the step), so that
-                    # e = 0 exactly for a linear field
-                    e = vi - (v[j] + half_dt * a[j]) - (F(0.5) * (li + grad_v[j])) * (x_start[i] - x_start[j])
-                    if gi > F(0.0):
-                        # a pair counts as much as its weaker particle is intact: a crack is no hourglass
-                        share = wp.min(gi, stiffness[j]) / gi
-                        hg_rate += (share * mass[j] / rhoj * kern.dwdr(r, p.inv_h, p.kernel_norm) / r) * e
-            if j < solid_count:
-                if p.water_on != 0:
-                    dz = -wp.dot(xij, p.up)
-                    if dz > F(0.5) * p.cell and dz < F(1.5) * p.cell:
-                        if wp.length(-xij - dz * p.up) < F(0.5) * p.cell:
-                            covered = 1
+            if j < strained_count:
                 vij = vi - (v[j] + half_dt * a[j])
-                vr = wp.dot(vij, xij)
-                if vr < F(0.0):
-                    mu = p.h * vr / (r * r + F(0.01) * p.h * p.h)
-                    pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
-                    acc -= (mass[j] * pi_ij) * gradw
+                if wp.static(hourglass):
+                    if gi > F(0.0):
+                        x0ij = x0[i] - x0[j]
+                        if wp.dot(x0ij, x0ij) < p.support_sq:
+                            # the part of the pair's relative velocity that the two velocity gradients do
+                            # not predict (zero for any quadratic velocity field): a zig-zag (hourglass)
+                            # mode; on the positions the gradients were taken at (the start of the step),
+                            # so that it is exactly zero for a linear field
+                            e = vij - (F(0.5) * (li + grad_v[j])) * (x_start[i] - x_start[j])
+                            # a pair counts as much as its weaker particle is intact: a crack is no hourglass
+                            share = wp.min(gi, stiffness[j]) / gi
+                            hg_rate += (share * mass[j] / rhoj * dwdr_r) * e
+                if j < solid_count:
+                    if p.water_on != 0:
+                        dz = -wp.dot(xij, p.up)
+                        if dz > F(0.5) * p.cell and dz < F(1.5) * p.cell:
+                            if wp.length(-xij - dz * p.up) < F(0.5) * p.cell:
+                                covered = 1
+                    vr = wp.dot(vij, xij)
+                    if vr < F(0.0):
+                        mu = p.h * vr / (r * r + F(0.01) * p.h * p.h)
+                        pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
+                        acc -= (mass[j] * pi_ij) * gradw
         if wp.static(hourglass):
             # accumulate lap(u) of the unpredicted displacement, turning with the particle's spin; the
             # acceleration is 2 zeta G_i / rho_i times it, G_i the shear stiffness particle i has now

@@ -55,13 +55,13 @@ GRADIENTS = ("sfdi", "sph")
 
 
 @functools.cache
-def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
+def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial: bool = True):
     if gradient not in GRADIENTS:
         raise ValueError(f"velocity gradient must be one of {GRADIENTS}, got {gradient!r}")
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
-    own_term, pair_tensor = pair_terms(F, kernel_correction)
+    _, pair_tensor = pair_terms(F, kernel_correction, artificial)
     use_sfdi = gradient == "sfdi"
 
     @wp.kernel(module="unique")
@@ -75,7 +75,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
         body: wp.array(dtype=wp.int32),
         body_velocity: wp.array(dtype=V),
         normal: wp.array(dtype=V),
-        sigma: wp.array(dtype=M),
+        stress_term: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
         stiffness: wp.array(dtype=F),
         nbr_count: wp.array(dtype=wp.int32),
@@ -140,8 +140,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool):
                     # pass, on the stresses it last used), the body moves the ice along its normal only,
                     # so sliding is no strain; where it would pull, the pair carries no force, so it
                     # strains nothing either (work and strain energy stay conjugate)
-                    si = own_term(sigma[i], rhoi, correction[i])
-                    t = pair_tensor(si, art_stress[i], sigma[j], rho[j], correction[j], art_stress[j],
+                    t = pair_tensor(stress_term[i], art_stress[i], stress_term, art_stress, j,
                                     kern.w(r, p.inv_h, p.kernel_norm), p)
                     push = wp.dot(t * (kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij), nj) >= F(0.0)
                     if push:

@@ -146,3 +146,27 @@ def test_frictionless_body_without_normals_is_refused():
     b = ModelBuilder(dim=2, spacing=0.01, h_over_dx=1.3, material=mat)
     with pytest.raises(ValueError, match="needs the surface normals"):
         b.add_body(Body(name="wall"), lattice_box([0, 0, 0], [0.1, 0.03, 0], 0.01, 2))
+
+
+@pytest.mark.parametrize("normal,limit", [("body", None), ("ice", 0.03)])
+def test_rollers_push_along_the_beams_normal_with_the_ice_normal(tmp_path, normal, limit):
+    # The quick three-point bend in its elastic phase (to 0.01 s). A frictionless roller can push on the flat
+    # bottom of the beam only along the beam's normal, tilted by the beam's slope at the support (under 1e-3
+    # rad here), so the support's horizontal force is a tiny share of its vertical one. With the body's own
+    # normals at its dummy particles the contact spreads over about 2h of the roller's arc, the normals there
+    # turn by up to 13 deg, and the supports push the beam inwards by a third of their vertical load (an arch,
+    # which stiffens the bend); with the ice surface's normal (numerics.contact_normal = "ice") they may not
+    # exceed 3%.
+    from icesph.cases.registry import case_module
+    from icesph.config import load_case
+    from icesph.run import run_case
+
+    cfg = load_case("three-point-bending", list(case_module("three-point-bending").QUICK) + [
+        "time.end_time=0.01", f'numerics.contact_normal="{normal}"'])
+    s = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None).series
+    late = s["time"] > 0.005
+    ratio = np.abs(s["support_left_fx"][late] / s["support_left_fy"][late])
+    if limit is None:
+        assert ratio.min() > 0.2, ratio.min()  # the arch the ice normal removes
+    else:
+        assert ratio.max() < limit, ratio.max()

@@ -55,7 +55,7 @@ def solver_options(cfg) -> SolverOptions:
         stress_eps=n.artificial_stress_epsilon, stress_n=n.artificial_stress_exponent, xsph_eps=n.xsph_epsilon,
         velocity_gradient=n.velocity_gradient, gravity=tuple(cfg.physics.gravity),
         kernel_correction=n.kernel_correction, neighbor_skin=n.neighbor_skin, water=water_from_config(cfg.water),
-        hourglass=n.hourglass,
+        hourglass=n.hourglass, contact_normal=n.contact_normal,
     )
 
 
@@ -147,7 +147,7 @@ class Simulation:
         sv, nb = self.solver, self.solver.neighbors
         return {"correction": sv.correction, "art_stress": sv.art_stress, "stress_term": sv.stress_term,
                 "body_impulse": sv.body_impulse,
-                "dry_top": sv.dry_top, "hourglass": sv.hourglass,
+                "dry_top": sv.dry_top, "hourglass": sv.hourglass, "surface_dir": sv.surface_dir,
                 "nbr_count": nb.count, "nbr_index": nb.index, "nbr_x_ref": nb.x_ref}
 
     def checkpoint_meta(self) -> dict:

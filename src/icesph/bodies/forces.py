@@ -47,6 +47,7 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True):
         p: P,
         # outputs
         impulse: wp.array(dtype=V),
+        surface_dir: wp.array(dtype=V),
     ):
         i = wp.tid() + tid_offset
         xi = x[i]
@@ -74,7 +75,12 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True):
             fij = mass[j] * (t * gradw)
             if frictionless:
                 # the same projection as the momentum pass gives the ice (-ni: the push on the body)
-                fij = wp.min(wp.dot(fij, ni), F(0.0)) * ni
+                nc = ni
+                if p.ice_normal != 0:
+                    sd = surface_dir[j]
+                    if wp.dot(sd, sd) > F(0.0):
+                        nc = sd
+                fij = wp.min(wp.dot(fij, nc), F(0.0)) * nc
             acc += fij
         impulse[i - solid_count] = impulse[i - solid_count] + (p.dt * mass[i]) * acc
 

@@ -196,6 +196,9 @@ class Numerics(Strict):
     hourglass: float = Field(
         0.0, ge=0, le=10.0, description="hourglass control coefficient zeta [-] (0: off; see docs/design.md)"
     )
+    contact_normal: Literal["body", "ice"] = Field(
+        "body", description="frictionless contact along the body's normal or the ice surface's (docs/design.md)"
+    )
 
 
 class Time(Strict):

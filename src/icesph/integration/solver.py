@@ -74,6 +74,7 @@ class SolverOptions:
     neighbor_skin: float = 0.2
     water: Water | None = None
     hourglass: float = 0.0
+    contact_normal: str = "body"
 
 
 def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0) -> float:
@@ -120,6 +121,8 @@ class Solver:
         self.hourglass = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
         self.shear_stiffness = wp.zeros(n, dtype=F, device=dev)
         self.shear_stiffness_near = wp.zeros(n, dtype=F, device=dev)
+        #: unit direction into the ice at a free surface of it, zero inside (rates pass)
+        self.surface_dir = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
         self.unstable = wp.zeros(1, dtype=wp.int32, device=dev)
         #: 1 where an ice particle's top face, when it is the top of the ice, stays dry below the water level
         #: (:mod:`icesph.water.forces`); set by :meth:`set_dry_top`
@@ -157,6 +160,7 @@ class Solver:
         p.stress_n = options.stress_n
         p.xsph_eps = F(options.xsph_eps)
         p.hourglass = F(options.hourglass)
+        p.ice_normal = 1 if options.contact_normal == "ice" else 0
         p.dt = F(dt)
         p.gravity = vec_type(F)(*[F(g) for g in options.gravity])
         p.load_t_start = F(model.load_window[0])
@@ -196,7 +200,7 @@ class Solver:
              m.particle_body, m.body_velocity, m.particle_normal, self.stress_term, self.art_stress, self.shear_stiffness, nb.count, nb.index,
              m.solid_count, m.strained_count, params],
             [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction,
-             self.shear_stiffness_near],
+             self.shear_stiffness_near, self.surface_dir],
             offset=0,
         )
         plan.add(
@@ -225,14 +229,14 @@ class Solver:
              self.art_stress, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
              self.grad_v, self.shear_stiffness_near, m.particle_x0, s_in.particle_x, m.solid_count, m.strained_count, self.F(kick), self.speed_limit,
              self.params],
-            [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass],
+            [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass, self.surface_dir],
             offset=0,
         )
         plan.add(
             self._body_impulse, m.particle_count - m.solid_count,
             [s_out.particle_x, self.stress_term, self.art_stress,
              m.particle_mass, m.particle_normal, nb.count, nb.index, m.solid_count, params],
-            [self.body_impulse],
+            [self.body_impulse, self.surface_dir],
             offset=m.solid_count,
         )
 

@@ -74,6 +74,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         step_out: wp.array(dtype=wp.int32),
         unstable: wp.array(dtype=wp.int32),
         hg: wp.array(dtype=V),
+        surface_dir: wp.array(dtype=V),
     ):
         i = wp.tid() + tid_offset
         if i == 0:
@@ -111,6 +112,10 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
             fij = mass[j] * (t * gradw)
             if j >= solid_count:
                 nj = normal[j]
+                if p.ice_normal != 0 and wp.dot(nj, nj) > F(0.0):
+                    sd = surface_dir[i]
+                    if wp.dot(sd, sd) > F(0.0):
+                        nj = sd
                 if wp.dot(nj, nj) > F(0.0):
                     # frictionless, unilateral contact with a body: keep the push along its normal
                     fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj

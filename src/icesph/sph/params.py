@@ -41,6 +41,7 @@ def sph_params_type(F):
         stress_n: wp.int32
         xsph_eps: F
         hourglass: F
+        ice_normal: wp.int32
         dt: F
         gravity: V
         load_t_start: F

@@ -90,6 +90,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
         grad_v: wp.array(dtype=M),
         correction: wp.array(dtype=M),
         stiffness_near: wp.array(dtype=F),
+        surface_dir: wp.array(dtype=V),
     ):
         i = wp.tid() + tid_offset
         half_dt = F(0.5) * p.dt
@@ -112,6 +113,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
         lhs = M()
         nmat = M()
         bmat = M()
+        fullness = V()
         hg_on = p.hourglass > F(0.0) and i < strained_count
         g_near = F(0.0)
         if hg_on:
@@ -135,6 +137,10 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
             else:
                 vj = body_velocity[body[j]]
                 nj = normal[j]
+                if i < solid_count and p.ice_normal != 0 and wp.dot(nj, nj) > F(0.0):
+                    sd = surface_dir[i]
+                    if wp.dot(sd, sd) > F(0.0):
+                        nj = sd
                 if i < solid_count and wp.dot(nj, nj) > F(0.0):
                     # frictionless, unilateral body: where the pair pushes (the same test as the momentum
                     # pass, on the stresses it last used), the body moves the ice along its normal only,
@@ -156,6 +162,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
                 bmat += vol * wp.outer(-xij, gradw)
             if is_solid:
                 xsph += vol * w * vji
+                fullness += vol * gradw
             if wp.static(use_sfdi):
                 b = -xij * (w / (r * r))
                 lhs += wp.outer(vji, b)
@@ -186,6 +193,13 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
         if hg_on:
             stiffness_near[i] = g_near
         if i < solid_count:
+            # the direction into the ice at a free surface (the gradient of sum_j V_j W_ij points to where the
+            # ice is); zero inside, where that gradient nearly vanishes
+            sd = V()
+            fl = wp.length(fullness)
+            if fl * p.h > F(0.2):
+                sd = fullness / fl
+            surface_dir[i] = sd
             rho_out[i] = rhoi + p.dt * rhoi * drho
             x_out[i] = xi + p.dt * (vi + p.xsph_eps * xsph)
 

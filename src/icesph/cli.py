@@ -90,10 +90,14 @@ def _cmd_check(args) -> int:
         cfg = _load(args)
         out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix=f"icesph-check-{cfg.case.name}-"))
         series = run_case(cfg, out, device=args.device, overwrite=args.overwrite).series
-    checks = case_module(cfg.setup.kind).check(out, series, cfg)
+    module = case_module(cfg.setup.kind)
+    checks = module.check(out, series, cfg)
     print(format_checks(checks))
     ok = all(c.passed for c in checks)
     print("PASS" if ok else "FAIL")
+    if hasattr(module, "details"):  # figures a case reports beside its checks (not pass/fail)
+        print()
+        print("\n".join(module.details(out, series, cfg)))
     return 0 if ok else 1
 
 

@@ -34,7 +34,7 @@ from ...materials import material_from_config
 from ...state import Body
 from ..common import CaseBuild, CheckResult, Probe
 
-__all__ = ["Setup", "build", "check", "postprocess", "QUICK", "FLEXURAL_STRENGTH_RANGE", "compliance", "crack_position"]
+__all__ = ["Setup", "build", "check", "details", "postprocess", "QUICK", "FLEXURAL_STRENGTH_RANGE", "compliance", "crack_position"]
 
 #: Flexural strength of natural sea ice measured in beam tests [Pa]: Timco & O'Brien (1994) collect 939 tests,
 #: nearly all between 0.1 and 1.0 MPa; the Ji et al. (2011) beams lie inside that range.
@@ -217,6 +217,38 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
     out.append(CheckResult("crack position at the end x0 [m]", where, xc, f"within 3 dx ({3 * dx:.4g})",
                            abs(where - xc) <= 3 * dx + 1e-12))
     return out
+
+
+def details(run_dir, series, cfg) -> list[str]:
+    """The figures ``icesph check`` prints beside the checks: the material's strengths, the peak and where the
+    first plastic strain appears, the supports' horizontal share and the slope over beam theory."""
+    mat = material_from_config(cfg.material)
+    dx = cfg.numerics.spacing
+    _, h, xc = _geometry(cfg)
+    sig = flexural_stress(series, cfg)
+    d = deflection(series)
+    k = int(np.argmax(series["load_fy"]))
+    stiffness, _ = initial_stiffness(series, cfg)
+    st = mat.plane_strain_tensile_strength()
+    lines = [
+        f"plane-strain tensile strength of the material (driver): {st:.6g} Pa",
+        f"uniaxial tensile strength of the material (driver): {mat.uniaxial_tensile_strength():.6g} Pa",
+        f"peak flexural stress: {sig[k]:.6g} Pa at t = {series['time'][k]:.4g} s, midspan deflection "
+        f"{d[k] * 1e3:.4g} mm",
+    ]
+    first = np.nonzero(series["eps_p_max"] > 0.0)[0]
+    if len(first):
+        j = first[0]
+        lines.append(
+            f"first plastic strain: t = {series['time'][j]:.4g} s at x0 - midspan = "
+            f"{series['eps_p_max_x0'][j] - xc:.4g} m, y0 = {series['eps_p_max_y0'][j]:.4g} m, flexural stress "
+            f"{sig[j]:.6g} Pa (beam theory for the bottom row: {st / (1.0 - dx / h):.6g} Pa)")
+    fy = series["support_left_fy"][k]
+    if fy != 0.0:
+        lines.append(f"horizontal / vertical force on the left support at the peak: "
+                     f"{abs(series['support_left_fx'][k] / fy):.3g}")
+    lines.append(f"initial slope / Timoshenko: {stiffness * compliance(cfg):.5g}")
+    return lines
 
 
 def crack_position(snap, softened_strain: float) -> float:

@@ -5,6 +5,7 @@
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
     python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
     python -m icesph.cases.validation winkler-load
+    python -m icesph.cases.validation bending-hourglass [--zetas 0 1 2]
     python -m icesph.cases.validation bending-fracture-energy [--spacings 0.00875 0.004375] [--fracture-energy 2.94]
     python -m icesph.cases.validation first-break [--spacings 0.01 0.0066667] [--angles 30 45 60]
     python -m icesph.cases.validation sloping-structure [--cases sloping-structure sloping-structure-31mpa] [--reuse]
@@ -26,7 +27,7 @@ from ..config import load_case
 from ..run import run_case
 
 __all__ = ["plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
-           "first_break", "winkler_load", "bending_fracture_energy"]
+           "first_break", "winkler_load", "bending_fracture_energy", "bending_hourglass"]
 
 
 def _write(out: Path, name: str, header: list[str], rows: list[list], note: str) -> None:
@@ -219,6 +220,26 @@ def winkler_load(out: Path, device: str) -> None:
            "rows have the hourglass control on (numerics.hourglass = 2, as the elastic validation cases).")
 
 
+def bending_hourglass(zetas, out: Path, device: str) -> None:
+    """The quick three-point bend (H/8, 0.02 m/s) with the hourglass control at several zeta: how much it
+    stiffens a contact-loaded ice beam."""
+    from . import three_point_bending as tpb
+
+    rows = []
+    for zeta in zetas:
+        cfg = load_case("three-point-bending", list(tpb.QUICK) + [f"numerics.hourglass={zeta}"])
+        with tempfile.TemporaryDirectory() as tmp:
+            res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
+            checks = {c.name: c for c in tpb.check(Path(tmp) / "r", res.series, cfg)}
+        slope = checks["initial slope dF/d(delta) [N/m^2]"]
+        rows.append([zeta, slope.measured / slope.reference, checks["peak flexural stress [Pa]"].measured,
+                     checks["pieces at the end [-]"].measured, res.summary["wall_seconds"]])
+    _write(out, "bending_hourglass", ["hourglass zeta", "initial slope / Timoshenko", "peak flexural stress [Pa]",
+                                      "pieces at the end", "wall [s]"], rows,
+           "Quick three-point bend (H/8, 0.02 m/s, the shipped contact along the ice normal) with the hourglass "
+           "control of docs/design.md at several zeta (the ice cases ship 0).")
+
+
 def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = False) -> None:
     """The sloping-structure cases at full length: breaking events, lengths, loads per cycle, Croasdale's
     breaking term. Each run is kept in ``runs/<case>`` (snapshots, plots) and summarised in a table;
@@ -303,7 +324,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate",
                                       "winkler-convergence", "winkler-load", "sloping-structure", "first-break",
-                                      "bending-fracture-energy"])
+                                      "bending-fracture-energy", "bending-hourglass"])
     p.add_argument("--fracture-energy", type=float,
                    help="G_f [J/m^2]: bending-fracture-energy (default 2.94); first-break: soften by it")
     p.add_argument("--angles", nargs="+", type=float, help="first-break: slope angles [deg]")
@@ -314,6 +335,7 @@ def main(argv=None) -> int:
     p.add_argument("--travel", type=float, default=0.0009, help="bending-rate: bearing travel [m]")
     p.add_argument("--spacings", nargs="+", type=float)
     p.add_argument("--velocity-fraction", type=float, default=0.005)
+    p.add_argument("--zetas", nargs="+", type=float, default=[0.0, 1.0, 2.0], help="bending-hourglass: zeta values")
     p.add_argument("--hourglass", type=float, help="plate/cantilever-convergence: numerics.hourglass (default: the case's)")
     p.add_argument("--end-time", type=float, default=0.62)
     p.add_argument("--device", default="cpu")
@@ -329,6 +351,8 @@ def main(argv=None) -> int:
                                 a.travel, Path(a.out), a.device)
     elif a.study == "winkler-load":
         winkler_load(Path(a.out), a.device)
+    elif a.study == "bending-hourglass":
+        bending_hourglass(a.zetas, Path(a.out), a.device)
     elif a.study == "first-break":
         first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device, a.fracture_energy)
     elif a.study == "sloping-structure":

@@ -287,9 +287,11 @@ def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = F
            "Every breaking event of the runs above, with the load of the cycle that ends in it.")
 
 
-def first_break(spacings, angles, out: Path, device: str, fracture_energy: float | None = None) -> None:
+def first_break(spacings, angles, out: Path, device: str, fracture_energy: float | None = None,
+                hourglass: float | None = None) -> None:
     """The first break of the sloping-structure case (E = 61 MPa) against resolution and slope angle:
-    breaking length, time, and the peak load before it; with ``fracture_energy``, the softening from it."""
+    breaking length, time, and the peak load before it; with ``fracture_energy``, the softening from it;
+    with ``hourglass``, the hourglass control at that zeta."""
     from ..config.loader import apply_overrides, parse_case, read_case_table
     from . import sloping_structure as ss
 
@@ -298,7 +300,8 @@ def first_break(spacings, angles, out: Path, device: str, fracture_energy: float
         for angle in angles:
             table, _ = read_case_table("sloping-structure")
             table = apply_overrides(table, [f"numerics.spacing={dx}", f"setup.slope_angle_deg={angle}",
-                                            "time.end_time=1.6", "time.snapshot_interval=1.6"])
+                                            "time.end_time=1.6", "time.snapshot_interval=1.6"]
+                                    + ([] if hourglass is None else [f"numerics.hourglass={hourglass}"]))
             if fracture_energy is not None:
                 del table["material"]["softening_strain"]
                 table["material"]["fracture_energy"] = fracture_energy
@@ -312,12 +315,14 @@ def first_break(spacings, angles, out: Path, device: str, fracture_energy: float
             peak = cycles[0]["peak"] if cycles else float("nan")
             rows.append([dx, round(cfg.setup.thickness / dx), angle, first["time"], first["length"],
                          first["length"] / lc, peak, ss.croasdale_breaking_load(cfg), res.summary["wall_seconds"]])
-    _write(out, "sloping_first_break" + (f"_gf{fracture_energy:g}" if fracture_energy is not None else ""),
+    _write(out, "sloping_first_break" + (f"_gf{fracture_energy:g}" if fracture_energy is not None else "")
+           + (f"_hourglass{hourglass:g}" if hourglass is not None else ""),
            ["dx [m]", "particles through H", "slope angle [deg]", "first break time [s]", "breaking length [m]",
             "length / l_c", "peak H before it [N/m]", "Croasdale H_B [N/m]", "wall [s]"], rows,
            "First break of level ice against the downward sloping structure (E = 61 MPa, sigma_b = 53 kPa, "
            "H = 0.04 m, V = 0.045 m/s), run to 1.6 s. Model test: 0.253 m; the paper's SPH: 0.297 m; l_c = 0.437 m."
-           + (f" Softening from a fracture energy of {fracture_energy:g} J/m^2." if fracture_energy is not None else ""))
+           + (f" Softening from a fracture energy of {fracture_energy:g} J/m^2." if fracture_energy is not None else "")
+           + (f" Hourglass control zeta = {hourglass:g}." if hourglass is not None else ""))
 
 
 def main(argv=None) -> int:
@@ -336,7 +341,7 @@ def main(argv=None) -> int:
     p.add_argument("--spacings", nargs="+", type=float)
     p.add_argument("--velocity-fraction", type=float, default=0.005)
     p.add_argument("--zetas", nargs="+", type=float, default=[0.0, 1.0, 2.0], help="bending-hourglass: zeta values")
-    p.add_argument("--hourglass", type=float, help="plate/cantilever-convergence: numerics.hourglass (default: the case's)")
+    p.add_argument("--hourglass", type=float, help="plate/cantilever-convergence, first-break: numerics.hourglass (default: the case's)")
     p.add_argument("--end-time", type=float, default=0.62)
     p.add_argument("--device", default="cpu")
     p.add_argument("--out", default="docs/results")
@@ -354,7 +359,8 @@ def main(argv=None) -> int:
     elif a.study == "bending-hourglass":
         bending_hourglass(a.zetas, Path(a.out), a.device)
     elif a.study == "first-break":
-        first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device, a.fracture_energy)
+        first_break(a.spacings or [0.01], a.angles or [30.0, 45.0, 60.0], Path(a.out), a.device, a.fracture_energy,
+                    a.hourglass)
     elif a.study == "sloping-structure":
         sloping_structure(a.cases, Path(a.out), a.device, Path(a.runs), a.reuse)
     elif a.study == "bending-rate":

@@ -183,8 +183,9 @@ def test_bending_first_yields_at_the_bottom_fibre_when_beam_theory_says(bending_
     # Beam theory: the bottom row of particles (dx/2 above the bottom fibre) reaches the material's
     # plane-strain tensile strength sigma_t (from the material-point driver) when the flexural stress
     # 3FS/(2bH^2) is sigma_t / (1 - dx/H). The first plastic strain must appear there, under the load, and
-    # at that flexural stress up to 20%: measured +14% at H/8 (+10% at H/16), because the supports take a
-    # horizontal force of about 0.3 (0.2) of their reaction and stiffen the beam a little. A wrong cone
+    # at that flexural stress up to 20%: measured +1.7% at H/8 (+5.7% at H/16; +14% and +10% when the rollers
+    # pushed along the dummies' normals and the supports took a horizontal force of 0.3 and 0.2 of their
+    # reaction). A wrong cone
     # (e.g. the Bui plane-strain matching, 23% weaker in plane-strain tension) or a failure that starts
     # at a support misses it. The peak then lies above that stress (the crack must still grow).
     from icesph.cases import three_point_bending as tpb

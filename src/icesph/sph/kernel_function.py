@@ -45,7 +45,7 @@ def kernel_value(dim: int, r: float, h: float) -> float:
 
 @functools.cache
 def cubic_spline(F):
-    """Device functions ``w(r, inv_h, norm)`` and ``dwdr(r, inv_h, norm)`` for scalar type ``F``."""
+    """Device functions ``w(r, inv_h, norm)``, ``dwdr(r, inv_h, norm)`` and ``w_dwdr`` (both) for scalar type ``F``."""
 
     @wp.func
     def w(r: F, inv_h: F, norm: F) -> F:
@@ -67,4 +67,15 @@ def cubic_spline(F):
             return norm * inv_h * F(-0.75) * t * t
         return F(0.0)
 
-    return DeviceFunctions(w=w, dwdr=dwdr)
+    @wp.func
+    def w_dwdr(r: F, inv_h: F, norm: F):
+        """(W, dW/dr) in one evaluation, for the passes that need both."""
+        q = r * inv_h
+        if q < F(1.0):
+            return norm * (F(1.0) - F(1.5) * q * q + F(0.75) * q * q * q), norm * inv_h * (F(-3.0) * q + F(2.25) * q * q)
+        if q < F(2.0):
+            t = F(2.0) - q
+            return norm * F(0.25) * t * t * t, norm * inv_h * F(-0.75) * t * t
+        return F(0.0), F(0.0)
+
+    return DeviceFunctions(w=w, dwdr=dwdr, w_dwdr=w_dwdr)

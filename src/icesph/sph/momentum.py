@@ -91,9 +91,13 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         hg_rate = V()
         li = M()
         gi = F(0.0)
+        x0i = V()
+        xsi = V()
         if wp.static(hourglass):
             li = grad_v[i]
             gi = stiffness[i]
+            x0i = x0[i]
+            xsi = x_start[i]
         covered = int(0)  # an ice particle sits right above this one (its top face is not the sheet's top)
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
@@ -103,9 +107,12 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
                 continue
             r = wp.sqrt(r2)
             w = F(0.0)
+            dwdr_r = F(0.0)
             if wp.static(artificial):
-                w = kern.w(r, p.inv_h, p.kernel_norm)
-            dwdr_r = kern.dwdr(r, p.inv_h, p.kernel_norm) / r
+                w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
+                dwdr_r = dwdr / r
+            else:
+                dwdr_r = kern.dwdr(r, p.inv_h, p.kernel_norm) / r
             gradw = dwdr_r * xij
             rhoj = rho[j]
             t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
@@ -124,13 +131,13 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
                 vij = vi - (v[j] + half_dt * a[j])
                 if wp.static(hourglass):
                     if gi > F(0.0):
-                        x0ij = x0[i] - x0[j]
+                        x0ij = x0i - x0[j]
                         if wp.dot(x0ij, x0ij) < p.support_sq:
                             # the part of the pair's relative velocity that the two velocity gradients do
                             # not predict (zero for any quadratic velocity field): a zig-zag (hourglass)
                             # mode; on the positions the gradients were taken at (the start of the step),
                             # so that it is exactly zero for a linear field
-                            e = vij - (F(0.5) * (li + grad_v[j])) * (x_start[i] - x_start[j])
+                            e = vij - (F(0.5) * (li + grad_v[j])) * (xsi - x_start[j])
                             # a pair counts as much as its weaker particle is intact: a crack is no hourglass
                             share = wp.min(gi, stiffness[j]) / gi
                             hg_rate += (share * mass[j] / rhoj * dwdr_r) * e

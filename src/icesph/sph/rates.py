@@ -153,8 +153,8 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
                         vj = vi - wp.dot(vi - vj, nj) * nj
                     else:
                         vj = vi
-            w = kern.w(r, p.inv_h, p.kernel_norm)
-            gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
+            w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
+            gradw = dwdr / r * xij
             vol = mass[j] / rho[j]
             vji = vj - vi
             drho += vol * wp.dot(-vji, gradw)

@@ -146,3 +146,23 @@ def test_control_stores_energy_but_makes_none(device):
             totals.append(r["kinetic_energy"] + r["strain_energy"])
     start = diag.sample(solver.prime(model.state(v0), model.state()))["kinetic_energy"]
     assert max(totals) < start * 1.005, (max(totals) / start)
+
+
+def test_3d_rigid_rotation_and_zigzag(device):
+    # The same control in 3D: a rigid rotation about a tilted axis feels nothing, a zig-zag is resisted.
+    def block(field):
+        b = ModelBuilder(dim=3, spacing=DX, h_over_dx=1.3, material=ELASTIC)
+        x = lattice_box([0, 0, 0], [8 * DX, 8 * DX, 8 * DX], DX, 3)
+        b.add_solid(x, field(x))
+        model, v0 = b.finalize(device=device)
+        opts = SolverOptions(visc_alpha=0.0, visc_beta=0.0, xsph_eps=0.0, hourglass=ZETA)
+        solver = Solver(model, opts, stable_time_step(model, opts.cfl, float(np.abs(v0).max())))
+        _one_step(model, solver, v0)
+        return solver.hourglass.numpy()[: model.solid_count], x, v0
+
+    axis = np.array([1.0, 2.0, 2.0]) / 3.0
+    rot, _, _ = block(lambda x: 0.5 * np.cross(axis, x))
+    zig, x, v0 = block(_zigzag)
+    centre = np.all(np.abs(x - x.mean(axis=0)) < 1.1 * DX, axis=1)
+    assert np.all(zig[centre, 1] * v0[centre, 1] < 0)
+    assert np.abs(rot).max() < 1e-9 * np.abs(zig[centre]).max()

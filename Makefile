@@ -16,8 +16,8 @@ $(BIN)/icesph: pyproject.toml
 env: $(BIN)/icesph
 
 demo: env
-	@# the check prints measured against reference; its known shortfall is in docs/validation.md
-	$(BIN)/icesph check oscillating-plate --out runs/oscillating-plate --overwrite || test $$? -eq 1
+	@# runs the shipped plate, writes its plots and prints the period against thin-plate theory (fails if off)
+	$(BIN)/icesph check oscillating-plate --out runs/oscillating-plate --overwrite
 
 test: env
 	$(BIN)/python -m pytest -q

@@ -134,3 +134,15 @@ def test_unwritable_folder_by_injection(tmp_path, monkeypatch):
     monkeypatch.setattr(Path, "mkdir", deny)
     with pytest.raises(OutputError, match="not writable: Permission denied"):
         run_module.run_case(load_case("cantilever"), tmp_path / "run", plots=False, log=lambda *a: None)
+
+
+def test_checkpoint_of_an_older_version_is_refused_with_what_it_lacks():
+    # a checkpoint written before the solver carried an array (e.g. the hourglass control's) cannot resume
+    # bit for bit: it is refused by name before any state is overwritten
+    from icesph.run import Simulation
+
+    sim = Simulation(load_case("cantilever", ["numerics.spacing=0.05", "time.end_time=0.01"]))
+    arrays = sim.checkpoint_arrays()
+    del arrays["hourglass"]
+    with pytest.raises(OutputError, match="lacks hourglass: it was written by an older icesph"):
+        sim.restore(arrays, sim.checkpoint_meta())

@@ -161,9 +161,14 @@ class Simulation:
                 f"the checkpoint does not belong to this case: {int(meta['particles'])} particles and "
                 f"dt = {float(meta['dt'])!r} s, the case has {self.model.particle_count} and {self.dt!r} s"
             )
+        carried = self._carried()
+        missing = sorted(set(carried) - set(arrays))
+        if missing:
+            raise OutputError(f"the checkpoint lacks {', '.join(missing)}: it was written by an older icesph; "
+                              f"run the case again instead of resuming it")
         for name in self.state.FIELDS:
             getattr(self.state, name).assign(arrays[f"state_{name}"])
-        for name, arr in self._carried().items():
+        for name, arr in carried.items():
             arr.assign(arrays[name])
         self.step_count = int(meta["step"])
         self.diagnostics.last_sample_time = float(meta["last_sample_time"])

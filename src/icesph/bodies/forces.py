@@ -19,7 +19,7 @@ import functools
 import warp as wp
 
 from ..sph.kernel_function import cubic_spline
-from ..sph.pair import pair_terms
+from ..sph.pair import contact_normal_func, pair_terms
 from ..sph.params import sph_params_type
 from ..types import mat_type, vec_type
 
@@ -32,6 +32,7 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True):
     P = sph_params_type(F)
     kern = cubic_spline(F)
     _, pair_tensor = pair_terms(F, kernel_correction, artificial)
+    contact_normal = contact_normal_func(F)
 
     @wp.kernel(module="unique")
     def body_impulse(
@@ -41,13 +42,13 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True):
         art_stress: wp.array(dtype=M),
         mass: wp.array(dtype=F),
         normal: wp.array(dtype=V),
+        surface_dir: wp.array(dtype=V),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_index: wp.array2d(dtype=wp.int32),
         solid_count: int,
         p: P,
         # outputs
         impulse: wp.array(dtype=V),
-        surface_dir: wp.array(dtype=V),
     ):
         i = wp.tid() + tid_offset
         xi = x[i]
@@ -75,11 +76,7 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True):
             fij = mass[j] * (t * gradw)
             if frictionless:
                 # the same projection as the momentum pass gives the ice (-ni: the push on the body)
-                nc = ni
-                if p.ice_normal != 0:
-                    sd = surface_dir[j]
-                    if wp.dot(sd, sd) > F(0.0):
-                        nc = sd
+                nc = contact_normal(ni, surface_dir[j], p)
                 fij = wp.min(wp.dot(fij, nc), F(0.0)) * nc
             acc += fij
         impulse[i - solid_count] = impulse[i - solid_count] + (p.dt * mass[i]) * acc

@@ -58,7 +58,9 @@ class SolverOptions:
     kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix;
     neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step);
     water: the water the ice floats in (:class:`icesph.water.Water`; None: none), which needs gravity;
-    hourglass: coefficient zeta of the hourglass control (:mod:`icesph.sph.momentum`; 0: off).
+    hourglass: coefficient zeta of the hourglass control (:mod:`icesph.sph.momentum`; 0: off);
+    contact_normal: "body" or "ice", the normal a frictionless contact pushes along
+    (:func:`icesph.sph.pair.contact_normal_func`).
     """
 
     cfl: float = 0.3
@@ -205,10 +207,9 @@ class Solver:
         )
         plan.add(
             self._constitutive, m.strained_count,
-            [s_in.particle_stress, s_in.particle_eps_p, self.grad_v, s_out.particle_rho, params,
+            [s_in.particle_stress, s_in.particle_eps_p, self.grad_v, s_out.particle_rho, self.correction, params,
              self._material_params],
-            [s_out.particle_stress, s_out.particle_eps_p, self.art_stress, self.shear_stiffness, self.correction,
-             self.stress_term],
+            [s_out.particle_stress, s_out.particle_eps_p, self.art_stress, self.shear_stiffness, self.stress_term],
             offset=0,
         )
 
@@ -227,16 +228,16 @@ class Solver:
             self._momentum, m.solid_count,
             [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, self.stress_term,
              self.art_stress, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
-             self.grad_v, self.shear_stiffness_near, m.particle_x0, s_in.particle_x, m.solid_count, m.strained_count, self.F(kick), self.speed_limit,
-             self.params],
-            [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass, self.surface_dir],
+             self.grad_v, self.shear_stiffness_near, m.particle_x0, s_in.particle_x, self.surface_dir, m.solid_count,
+             m.strained_count, self.F(kick), self.speed_limit, self.params],
+            [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass],
             offset=0,
         )
         plan.add(
             self._body_impulse, m.particle_count - m.solid_count,
             [s_out.particle_x, self.stress_term, self.art_stress,
-             m.particle_mass, m.particle_normal, nb.count, nb.index, m.solid_count, params],
-            [self.body_impulse, self.surface_dir],
+             m.particle_mass, m.particle_normal, self.surface_dir, nb.count, nb.index, m.solid_count, params],
+            [self.body_impulse],
             offset=m.solid_count,
         )
 

@@ -36,6 +36,7 @@ def constitutive_kernel(dim: int, F, material_device, kernel_correction: bool = 
         eps_p: wp.array(dtype=F),
         grad_v: wp.array(dtype=M),
         rho_new: wp.array(dtype=F),
+        correction: wp.array(dtype=M),
         p: P,
         mp: Params,
         # outputs
@@ -43,7 +44,6 @@ def constitutive_kernel(dim: int, F, material_device, kernel_correction: bool = 
         eps_p_out: wp.array(dtype=F),
         art_stress: wp.array(dtype=M),
         stiffness: wp.array(dtype=F),
-        correction: wp.array(dtype=M),
         stress_term: wp.array(dtype=M),
     ):
         i = wp.tid() + tid_offset

@@ -29,7 +29,7 @@ import warp as wp
 from ..types import mat_type, vec_type
 from .kernel_function import cubic_spline
 from ..water.forces import water_forces
-from .pair import pair_terms
+from .pair import contact_normal_func, pair_terms
 from .params import sph_params_type
 
 __all__ = ["momentum_kernel"]
@@ -41,6 +41,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
     P = sph_params_type(F)
     kern = cubic_spline(F)
     _, pair_tensor = pair_terms(F, kernel_correction, artificial)
+    contact_normal = contact_normal_func(F)
     water_acceleration = water_forces(F)
 
     @wp.kernel(module="unique")
@@ -63,6 +64,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         stiffness: wp.array(dtype=F),
         x0: wp.array(dtype=V),
         x_start: wp.array(dtype=V),
+        surface_dir: wp.array(dtype=V),
         solid_count: int,
         strained_count: int,
         kick: F,
@@ -74,7 +76,6 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         step_out: wp.array(dtype=wp.int32),
         unstable: wp.array(dtype=wp.int32),
         hg: wp.array(dtype=V),
-        surface_dir: wp.array(dtype=V),
     ):
         i = wp.tid() + tid_offset
         if i == 0:
@@ -118,11 +119,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
             t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
             fij = mass[j] * (t * gradw)
             if j >= solid_count:
-                nj = normal[j]
-                if p.ice_normal != 0 and wp.dot(nj, nj) > F(0.0):
-                    sd = surface_dir[i]
-                    if wp.dot(sd, sd) > F(0.0):
-                        nj = sd
+                nj = contact_normal(normal[j], surface_dir[i], p)
                 if wp.dot(nj, nj) > F(0.0):
                     # frictionless, unilateral contact with a body: keep the push along its normal
                     fij = wp.max(wp.dot(fij, nj), F(0.0)) * nj

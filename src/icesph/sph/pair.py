@@ -15,10 +15,10 @@ import functools
 
 import warp as wp
 
-from ..types import mat_type
+from ..types import mat_type, vec_type
 from .params import sph_params_type
 
-__all__ = ["pair_terms"]
+__all__ = ["pair_terms", "contact_normal_func"]
 
 
 @functools.cache
@@ -47,3 +47,21 @@ def pair_terms(F, kernel_correction: bool, artificial: bool = True):
         return t
 
     return own_term, pair_tensor
+
+
+@functools.cache
+def contact_normal_func(F):
+    V = vec_type(F)
+    P = sph_params_type(F)
+
+    @wp.func
+    def contact_normal(body_normal: V, into_ice: V, p: P) -> V:
+        """The normal a frictionless contact pushes along: the body's outward normal at its particle, or with
+        ``numerics.contact_normal = "ice"`` the direction into the ice at the touching ice particle, where
+        it has one (at its free surface). Zero for a body without frictionless contact."""
+        if p.ice_normal != 0 and wp.dot(body_normal, body_normal) > F(0.0):
+            if wp.dot(into_ice, into_ice) > F(0.0):
+                return into_ice
+        return body_normal
+
+    return contact_normal

@@ -21,8 +21,8 @@ def sph_params_type(F):
         support_sq: (2h)^2 [m^2]; inv_w_dx: 1 / W(dx, h) for the artificial stress f_ij [m^dim];
         visc_alpha, visc_beta: Monaghan artificial viscosity coefficients [-]; sound_speed: c0 = sqrt(K/rho0)
         used by the viscosity [m/s]; stress_eps, stress_n: artificial stress epsilon and exponent n [-];
-        xsph_eps: XSPH epsilon-bar [-]; hourglass: the
-        hourglass control's coefficient zeta [-] (0: off); dt: time step [s]; gravity [m/s^2]; load_t_start, load_t_end:
+        xsph_eps: XSPH epsilon-bar [-]; hourglass: the hourglass control's coefficient zeta [-] (0: off);
+        ice_normal (0/1): frictionless contact along the ice's normal; dt: time step [s]; gravity [m/s^2]; load_t_start, load_t_end:
         the window in which external loads act [s]; water_on (0/1), water_level [m], water_density
         [kg/m^3], up (unit vector against gravity), g_mag [m/s^2], cell (the particle size dx) [m],
         drag_linear [1/s], drag_quadratic [1/m], current [m/s]: the water of :mod:`icesph.water`; dry_area:

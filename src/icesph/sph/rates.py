@@ -46,7 +46,7 @@ import warp as wp
 
 from ..types import mat_type, vec_type
 from .kernel_function import cubic_spline
-from .pair import pair_terms
+from .pair import contact_normal_func, pair_terms
 from .params import sph_params_type
 
 __all__ = ["rates_kernel", "GRADIENTS"]
@@ -62,6 +62,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
     P = sph_params_type(F)
     kern = cubic_spline(F)
     _, pair_tensor = pair_terms(F, kernel_correction, artificial)
+    contact_normal = contact_normal_func(F)
     use_sfdi = gradient == "sfdi"
 
     @wp.kernel(module="unique")
@@ -125,6 +126,8 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
             if r2 >= p.support_sq:
                 continue
             r = wp.sqrt(r2)
+            w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
+            gradw = dwdr / r * xij
             if hg_on:
                 if j < strained_count:
                     g_near = wp.min(g_near, stiffness[j])
@@ -137,24 +140,19 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
             else:
                 vj = body_velocity[body[j]]
                 nj = normal[j]
-                if i < solid_count and p.ice_normal != 0 and wp.dot(nj, nj) > F(0.0):
-                    sd = surface_dir[i]
-                    if wp.dot(sd, sd) > F(0.0):
-                        nj = sd
+                if i < solid_count:
+                    nj = contact_normal(nj, surface_dir[i], p)
                 if i < solid_count and wp.dot(nj, nj) > F(0.0):
                     # frictionless, unilateral body: where the pair pushes (the same test as the momentum
                     # pass, on the stresses it last used), the body moves the ice along its normal only,
                     # so sliding is no strain; where it would pull, the pair carries no force, so it
                     # strains nothing either (work and strain energy stay conjugate)
-                    t = pair_tensor(stress_term[i], art_stress[i], stress_term, art_stress, j,
-                                    kern.w(r, p.inv_h, p.kernel_norm), p)
-                    push = wp.dot(t * (kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij), nj) >= F(0.0)
+                    t = pair_tensor(stress_term[i], art_stress[i], stress_term, art_stress, j, w, p)
+                    push = wp.dot(t * gradw, nj) >= F(0.0)
                     if push:
                         vj = vi - wp.dot(vi - vj, nj) * nj
                     else:
                         vj = vi
-            w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
-            gradw = dwdr / r * xij
             vol = mass[j] / rho[j]
             vji = vj - vi
             drho += vol * wp.dot(-vji, gradw)

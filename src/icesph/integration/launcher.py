@@ -3,21 +3,32 @@
 Replaying recorded launches (``wp.launch(..., record_cmd=True)``) skips Warp's per-call argument packing,
 which matters on the CPU where a small case spends a large share of a step in launch overhead. On the CPU
 a Warp kernel runs as one serial loop; a plan therefore splits the big per-particle launches into two
-halves over disjoint index ranges and runs one half on a worker thread: the launch releases the GIL, so the
-halves run on two cores at once (``shared/notes``: 1.4 to 2.0 times on a whole step). Every split kernel
-takes its first index as a leading ``tid_offset`` argument. On a CUDA device the plan is not split; the
-solver captures it into a CUDA graph instead.
+halves over disjoint index ranges and runs one half on a worker thread (``shared/notes``: 1.4 to 2.0 times
+on a whole step). Every split kernel takes its first index as a leading ``tid_offset`` argument. On a CUDA
+device the plan is not split; the solver captures it into a CUDA graph instead.
+
+On the CPU, :meth:`LaunchPlan.compile` goes one step further and records the plan as two CPU graphs
+(Warp's ``ScopedCapture`` on the CPU: the launches replay in a C++ loop, without Python): the main
+thread's graph holds every serial launch and the second half of each split one, the worker's graph the
+first halves. The two replay at the same time on two threads and meet at each split launch through a pair
+of counters in shared memory (:data:`_SYNC_SOURCE`: an atomic release store on one side, a spin on an
+atomic acquire load on the other). A hand-off through a Python thread pool costs 40 to 60 us on this
+machine kind (the sleeping thread has to be woken), which on a small case is a fifth of the step; the spin
+costs a few microseconds. The worker spins only while a step is in flight and for about a millisecond
+after, then sleeps on an event.
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import warp as wp
 
-__all__ = ["LaunchPlan", "cpu_threads"]
+__all__ = ["LaunchPlan", "cpu_threads", "cpu_graphs_enabled"]
 
 _POOL: ThreadPoolExecutor | None = None
 
@@ -30,11 +41,139 @@ def cpu_threads() -> int:
     return max(1, min(2, os.cpu_count() or 1))
 
 
+def cpu_graphs_enabled() -> bool:
+    """Whether CPU plans are replayed as CPU graphs (ICESPH_CPU_GRAPHS=0 turns it off)."""
+    return os.environ.get("ICESPH_CPU_GRAPHS", "1") != "0"
+
+
 def _pool() -> ThreadPoolExecutor:
     global _POOL
     if _POOL is None:
         _POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix="icesph-launch")
     return _POOL
+
+
+# -- the two threads' meeting points --------------------------------------------------------------------
+# Counters (int64) in one host array: GO, DONE: posted by the main and the worker thread; SEEN_GO,
+# SEEN_DONE: how many of them the worker and the main thread have consumed; FAILED: set when a wait ran
+# out of spins (the other side never came: a bug), so the step is reported instead of hanging forever;
+# FOUND: result of the worker's peek.
+GO, DONE, SEEN_GO, SEEN_DONE, FAILED, FOUND = range(6)
+
+_SYNC_SOURCE = {
+    # spin until counter[slot] passes what this side has consumed (counter[mine]), then consume one
+    "wait": """
+    long long* p = (long long*)counters.data;
+    const long long target = p[mine] + 1;
+    long long spins = 0;
+    while (__atomic_load_n(p + slot, __ATOMIC_ACQUIRE) < target) {
+        if (++spins > max_spins) { __atomic_store_n(p + 4, 1LL, __ATOMIC_RELEASE); break; }
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+    }
+    p[mine] = target;
+""",
+    # the worker's look-out between steps: like wait on GO, but consumes nothing
+    "peek": """
+    long long* p = (long long*)counters.data;
+    long long spins = 0;
+    long long found = 0;
+    while (spins < max_spins) {
+        if (__atomic_load_n(p + 0, __ATOMIC_ACQUIRE) > p[2]) { found = 1; break; }
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+        ++spins;
+    }
+    p[5] = found;
+""",
+    # this side's counter[slot] += 1, released: everything written before it is seen by the other side
+    "post": """
+    long long* p = (long long*)counters.data;
+    __atomic_store_n(p + slot, p[slot] + 1, __ATOMIC_RELEASE);
+""",
+}
+
+#: spins of a wait inside a step before it gives up (minutes: only a bug gets there)
+_WAIT_SPINS = 1 << 36
+#: spins of the worker's look-out between steps (about a millisecond) before it sleeps
+_PEEK_SPINS = 1 << 15
+
+
+class _CpuWorker:
+    """The process's worker thread for CPU graphs, with its counters and sync kernels (built on first use)."""
+
+    _instance: _CpuWorker | None = None
+    _lock = threading.Lock()
+
+    @classmethod
+    def get(cls) -> _CpuWorker:
+        with cls._lock:
+            if cls._instance is None:
+                cls._instance = cls()
+            return cls._instance
+
+    def __init__(self):
+        @wp.func_native(_SYNC_SOURCE["wait"])
+        def _wait(counters: wp.array(dtype=wp.int64), slot: int, mine: int, max_spins: wp.int64): ...
+
+        @wp.func_native(_SYNC_SOURCE["peek"])
+        def _peek(counters: wp.array(dtype=wp.int64), max_spins: wp.int64): ...
+
+        @wp.func_native(_SYNC_SOURCE["post"])
+        def _post(counters: wp.array(dtype=wp.int64), slot: int): ...
+
+        @wp.kernel(module="unique")
+        def wait_kernel(counters: wp.array(dtype=wp.int64), slot: int, mine: int, max_spins: wp.int64):
+            _wait(counters, slot, mine, max_spins)
+
+        @wp.kernel(module="unique")
+        def peek_kernel(counters: wp.array(dtype=wp.int64), max_spins: wp.int64):
+            _peek(counters, max_spins)
+
+        @wp.kernel(module="unique")
+        def post_kernel(counters: wp.array(dtype=wp.int64), slot: int):
+            _post(counters, slot)
+
+        self.counters = wp.zeros(8, dtype=wp.int64, device="cpu")
+        c = self.counters
+
+        def rec(kernel, inputs):
+            return wp.launch(kernel, 1, inputs=[c] + inputs, device="cpu", record_cmd=True)
+
+        self.post_go = rec(post_kernel, [GO])
+        self.post_done = rec(post_kernel, [DONE])
+        self.wait_go = rec(wait_kernel, [GO, SEEN_GO, wp.int64(_WAIT_SPINS)])
+        self.wait_done = rec(wait_kernel, [DONE, SEEN_DONE, wp.int64(_WAIT_SPINS)])
+        self._peek = rec(peek_kernel, [wp.int64(_PEEK_SPINS)])
+        # the sync kernels compile here, not inside a capture
+        self._peek.launch()
+        values = ctypes.c_int64 * 8
+        self._view = values.from_address(c.ptr)
+        self._job = None
+        self._wake = threading.Event()
+        self._run_lock = threading.Lock()
+        self._thread = threading.Thread(target=self._loop, name="icesph-cpu-graph", daemon=True)
+        self._thread.start()
+
+    def _loop(self) -> None:
+        while True:
+            self._peek.launch()
+            if self._view[FOUND]:
+                wp.capture_launch(self._job)
+            else:
+                self._wake.wait(0.05)
+                self._wake.clear()
+
+    def run(self, main_graph, worker_graph) -> None:
+        with self._run_lock:
+            self._job = worker_graph
+            self._wake.set()
+            wp.capture_launch(main_graph)
+            if self._view[FAILED]:
+                raise RuntimeError("icesph: the CPU worker thread did not meet the main thread within a step "
+                                   "(a wait ran out of spins); rerun with ICESPH_CPU_GRAPHS=0 and report it")
 
 
 class LaunchPlan:
@@ -47,6 +186,7 @@ class LaunchPlan:
         self.device = device
         self._items: list = []
         self._split = not wp.get_device(device).is_cuda and cpu_threads() > 1
+        self._graphs = None
 
     def add(self, kernel, dim: int, inputs: list, outputs: list, *, offset: int | None = None) -> None:
         """Add a launch of ``dim`` threads. With ``offset`` given, the kernel's first argument is the index
@@ -67,9 +207,41 @@ class LaunchPlan:
                                          record_cmd=True))
 
     def add_call(self, fn: Callable[[], None]) -> None:
+        """Add a plain call; it must consist of Warp operations that a CPU capture records (launches, a radix
+        sort, ...), since :meth:`compile` records it."""
         self._items.append(fn)
 
+    def compile(self) -> bool:
+        """On the CPU with a split plan, record it as the main and worker thread's CPU graphs (see the module
+        docstring); returns whether it did. Later :meth:`run` calls replay the graphs."""
+        if self._graphs is not None:
+            return True
+        if not self._split or not cpu_graphs_enabled() or not any(isinstance(i, tuple) for i in self._items):
+            return False
+        worker = _CpuWorker.get()
+        with wp.ScopedCapture(device=self.device) as main:
+            for item in self._items:
+                if isinstance(item, tuple):
+                    worker.post_go.launch()
+                    item[1].launch()
+                    worker.wait_done.launch()
+                elif callable(item) and not isinstance(item, wp.Launch):
+                    item()
+                else:
+                    item.launch()
+        with wp.ScopedCapture(device=self.device) as side:
+            for item in self._items:
+                if isinstance(item, tuple):
+                    worker.wait_go.launch()
+                    item[0].launch()
+                    worker.post_done.launch()
+        self._graphs = (main.graph, side.graph)
+        return True
+
     def run(self) -> None:
+        if self._graphs is not None:
+            _CpuWorker.get().run(*self._graphs)
+            return
         for item in self._items:
             if isinstance(item, tuple):
                 future = _pool().submit(item[0].launch)

@@ -267,6 +267,7 @@ class Solver:
             plan = LaunchPlan(self.model.device)
             self._plan_kinematics(plan, s_in, s_out, self.params)
             self._plan_forces(plan, s_in, s_out, 0.5 * self.dt, s_out.step, self.params)
+            plan.compile()  # CPU: record as CPU graphs (no-op on CUDA, which captures below)
             self._plans[key] = plan
             self._plan_states.extend((s_in, s_out))  # keep the arrays a plan refers to alive
         return plan

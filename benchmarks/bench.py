@@ -31,16 +31,18 @@ from icesph.integration.launcher import cpu_threads
 from icesph.materials import LinearElastic
 
 
-def plate(device: str, sim_time: float) -> dict:
+def plate(device: str, sim_time: float, cfl: float | None = None) -> dict:
     from icesph.config import load_case
     from icesph.run import run_case
 
-    cfg = load_case("oscillating-plate", [f"time.end_time={sim_time}", "time.snapshot_interval=0.25"])
+    sets = [f"time.end_time={sim_time}", "time.snapshot_interval=0.25"] + ([] if cfl is None else [f"numerics.cfl={cfl}"])
+    cfg = load_case("oscillating-plate", sets)
     with tempfile.TemporaryDirectory() as tmp:
         res = run_case(cfg, Path(tmp) / "plate", device=device, progress=False, plots=False, log=lambda *a: None)
     s = res.summary
     return {
         "case": "oscillating-plate dx=0.002", "particles": s["particles"], "steps": s["steps"],
+        "cfl": cfg.numerics.cfl, "dt_s": s["dt"],
         "simulated_time_s": s["simulated_time"], "wall_s": s["wall_seconds"],
         "wall_per_simulated_second_s": s["wall_seconds"] / s["simulated_time"],
         "particle_steps_per_second": s["particle_steps_per_second"],
@@ -91,15 +93,24 @@ def main():
     p.add_argument("--precision", default="float64", choices=["float64", "float32"])
     p.add_argument("--sizes", nargs="*", type=float, default=[1e4, 1e5, 1e6])
     p.add_argument("--plate-time", type=float, default=1.0, help="simulated seconds of the plate (0: skip)")
+    p.add_argument("--plate-repeat", type=int, default=3,
+                   help="plate runs; the table gives the median and the range (a shared machine is noisy)")
+    p.add_argument("--plate-cfl", type=float, help="the plate's numerics.cfl (default: the case file's)")
     p.add_argument("--steps", type=int, help="steps per block size (default: from the size)")
     p.add_argument("--out", help="output stem (default benchmarks/results/<device>)")
     args = p.parse_args()
     init()
     device = resolve_device(args.device)
     rows = []
+    plate_walls = []
     if args.plate_time > 0:
-        rows.append(plate(device, args.plate_time))
-        print(rows[-1], flush=True)
+        runs = []
+        for _ in range(max(1, args.plate_repeat)):
+            runs.append(plate(device, args.plate_time, args.plate_cfl))
+            print(runs[-1], flush=True)
+        runs.sort(key=lambda r: r["wall_s"])
+        plate_walls = [r["wall_per_simulated_second_s"] for r in runs]
+        rows.append(dict(runs[len(runs) // 2], runs=len(runs), wall_per_simulated_second_all_s=plate_walls))
     for size in args.sizes:
         rows.append(block(device, size, args.precision, args.steps))
         print(rows[-1], flush=True)
@@ -114,7 +125,11 @@ def main():
     for r in rows:
         lines.append(f"| {r['case']} | {r['particles']} | {r['steps']} | {r['wall_s']:.2f} | {r['particle_steps_per_second']:.3g} |")
     if args.plate_time > 0:
-        lines += ["", f"Plate: {rows[0]['wall_per_simulated_second_s']:.1f} s of wall time per simulated second."]
+        r0 = rows[0]
+        lines += ["", f"Plate (cfl = {r0['cfl']:g}, dt = {r0['dt_s']:.4g} s): {r0['wall_per_simulated_second_s']:.1f} s of "
+                  f"wall time per simulated second, the median of {len(plate_walls)} runs (range "
+                  f"{min(plate_walls):.1f} to {max(plate_walls):.1f} s); PySPH 1.0b2 needs about 670 s on this "
+                  f"machine kind (shared/notes), {670.0 / r0['wall_per_simulated_second_s']:.1f} times as long."]
     Path(f"{stem}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -1,4 +1,5 @@
-"""The CPU launch paths give the same arithmetic: CPU graphs on two threads, the thread-pool split, one thread.
+"""The CPU launch paths give the same arithmetic: one thread with and without a CPU graph, two threads through a
+thread pool and through two CPU graphs.
 
 Each path launches the same kernels on the same index ranges, and the split halves write disjoint
 particles, so the states must agree to the last bit; a missed meeting point between the two threads (a half
@@ -44,11 +45,14 @@ def test_cpu_graphs_match_the_serial_path(monkeypatch):
     if not launcher.cpu_graphs_enabled():
         pytest.skip("CPU graphs turned off")
     serial, _ = _plate_states(monkeypatch, "1", "0")
+    one_graph, one_plan = _plate_states(monkeypatch, "1", "1")
+    assert one_plan._graphs is not None and one_plan._graphs[1] is None
     pooled, pool_plan = _plate_states(monkeypatch, "2", "0")
     before = launcher._CpuWorker.get().counters.numpy().copy() if launcher._CpuWorker._instance else np.zeros(8)
     graphed, graph_plan = _plate_states(monkeypatch, "2", "1")
     assert pool_plan._graphs is None and graph_plan._graphs is not None
     for name in serial:
+        np.testing.assert_array_equal(one_graph[name], serial[name], err_msg=name)
         np.testing.assert_array_equal(pooled[name], serial[name], err_msg=name)
         np.testing.assert_array_equal(graphed[name], serial[name], err_msg=name)
     c = launcher._CpuWorker.get().counters.numpy() - before

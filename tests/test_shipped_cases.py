@@ -58,6 +58,20 @@ def test_plate_period_within_3_percent_at_shipped_resolution(tmp_path):
     assert all(c.passed for c in checks), checks
 
 
+def test_plate_period_is_converged_in_time(tmp_path):
+    # The plate ships a Courant number of 0.6 (dt = 0.78 dx / c_p). Halving the time step must move the quick
+    # plate's period by less than 1e-4 (measured: 1e-5). Its spatial error is about 1%, so this leaves the time
+    # error two orders below it. The bound also catches a first-order term: with the velocity gradient taken on
+    # the start-of-step separations instead of the mid-step ones, the period moved by 3.8e-4.
+    shipped = load_case("oscillating-plate").numerics.cfl
+    periods = []
+    for cfl in (shipped, 0.5 * shipped):
+        cfg, res = _run("oscillating-plate", tmp_path, [f"numerics.cfl={cfl}"], tag=f"cfl{cfl}")
+        periods.append(oscillation_period(res.series["time"], res.series["tip_y"]))
+    assert shipped >= 0.6
+    assert abs(periods[0] / periods[1] - 1.0) < 1.0e-4, periods
+
+
 def test_plate_outputs_are_complete_and_readable(plate_runs):
     cfg, res = plate_runs[0.004]
     out = res.out_dir
@@ -148,8 +162,11 @@ def test_cantilever_within_3_percent(cantilever_runs):
 
 
 def test_unstable_run_stops_with_where_and_when(tmp_path):
+    # the largest time step the schema takes, no viscosity, and a swing ten times the shipped one (the tip
+    # speed is half the bulk sound speed): it blows up after about 1000 steps
     cfg = load_case("oscillating-plate", case_module("oscillating-plate").QUICK + [
-        "numerics.cfl=1.0", "numerics.viscosity_alpha=0.0", "numerics.viscosity_beta=0.0"])
+        "numerics.cfl=1.0", "numerics.viscosity_alpha=0.0", "numerics.viscosity_beta=0.0",
+        "setup.velocity_fraction=0.5"])
     with pytest.raises(InstabilityError) as e:
         run_case(cfg, tmp_path / "bad", progress=False, log=lambda *a: None)
     msg = str(e.value)

@@ -1,6 +1,7 @@
 """Long validation runs of the shipped cases (not tests): resolution studies that write their tables.
 
     python -m icesph.cases.validation plate-convergence [--spacings 0.004 0.002 0.001] [--hourglass Z] [--out DIR]
+    python -m icesph.cases.validation plate-timestep [--cfls 0.3 0.45 0.6 0.75]
     python -m icesph.cases.validation cantilever-convergence [--spacings 0.05 0.04 0.025 0.02] [--hourglass Z]
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
     python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
@@ -26,7 +27,7 @@ from ..analysis import oscillation_period, relative_l2
 from ..config import load_case
 from ..run import run_case
 
-__all__ = ["plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
+__all__ = ["plate_timestep", "plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
            "first_break", "winkler_load", "bending_fracture_energy", "bending_hourglass"]
 
 
@@ -65,6 +66,36 @@ def plate_convergence(spacings, out: Path, velocity_fraction: float, end_time: f
            f"Oscillating plate, V_f = {velocity_fraction:g}, simulated {end_time:g} s, shipped numerics otherwise. "
            "The Timoshenko period (shear factor 5/6, rotary inertia; icesph.cases.cantilever.reference) is for "
            "context: the issue's reference is thin-plate theory.")
+
+
+def plate_timestep(cfls, out: Path, end_time: float, device: str) -> None:
+    """The shipped oscillating plate at several Courant numbers: its period (the time error), its energy left
+    at the end (the viscosity's dissipation) and the wall time."""
+    from .oscillating_plate import theory_period
+
+    rows = []
+    first = None
+    for cfl in cfls:
+        cfg = load_case("oscillating-plate", [f"numerics.cfl={cfl}", f"time.end_time={end_time}",
+                                              "time.snapshot_interval=1.0"])
+        with tempfile.TemporaryDirectory() as tmp:
+            res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
+        t, y = res.series["time"], res.series["tip_y"]
+        energy = res.series["kinetic_energy"] + res.series["strain_energy"]
+        period = oscillation_period(t, y)
+        first = period if first is None else first
+        ref = theory_period(cfg)
+        wall = res.summary["wall_seconds"]
+        rows.append([cfl, res.summary["dt"], res.summary["steps"], period, (period - ref) / ref,
+                     (period - first) / first, float(energy[-1] / energy[0]), float(abs(y).max()), wall,
+                     wall / res.summary["simulated_time"]])
+    _write(out, "plate_timestep",
+           ["cfl", "dt [s]", "steps", "period [s]", "error against thin-plate theory", f"change from cfl = {cfls[0]:g}",
+            "energy at the end / at the start", "peak |tip_y| [m]", "wall [s]", "wall per simulated second [s]"],
+           rows,
+           f"The shipped oscillating plate (dx = 0.002 m, hourglass control zeta = 2) over {end_time:g} s at several "
+           "Courant numbers dt = cfl h / (c_p + |v|_max). The period and the energy the viscosity leaves show the "
+           "time error; the wall times are from the machine that ran the study (noisy: compare within a table).")
 
 
 def cantilever_convergence(spacings, out: Path, device: str, hourglass: float | None = None) -> None:
@@ -327,7 +358,7 @@ def first_break(spacings, angles, out: Path, device: str, fracture_energy: float
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("study", choices=["plate-convergence", "cantilever-convergence", "bending-rate",
+    p.add_argument("study", choices=["plate-timestep", "plate-convergence", "cantilever-convergence", "bending-rate",
                                       "winkler-convergence", "winkler-load", "sloping-structure", "first-break",
                                       "bending-fracture-energy", "bending-hourglass"])
     p.add_argument("--fracture-energy", type=float,
@@ -340,14 +371,17 @@ def main(argv=None) -> int:
     p.add_argument("--travel", type=float, default=0.0009, help="bending-rate: bearing travel [m]")
     p.add_argument("--spacings", nargs="+", type=float)
     p.add_argument("--velocity-fraction", type=float, default=0.005)
+    p.add_argument("--cfls", nargs="+", type=float, default=[0.3, 0.45, 0.6, 0.75], help="plate-timestep: Courant numbers")
     p.add_argument("--zetas", nargs="+", type=float, default=[0.0, 1.0, 2.0], help="bending-hourglass: zeta values")
     p.add_argument("--hourglass", type=float, help="plate/cantilever-convergence, first-break: numerics.hourglass (default: the case's)")
-    p.add_argument("--end-time", type=float, default=0.62)
+    p.add_argument("--end-time", type=float, help="simulated time [s] (plate-convergence: 0.62, plate-timestep: 1)")
     p.add_argument("--device", default="cpu")
     p.add_argument("--out", default="docs/results")
     a = p.parse_args(argv)
-    if a.study == "plate-convergence":
-        plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time, a.device,
+    if a.study == "plate-timestep":
+        plate_timestep(a.cfls, Path(a.out), a.end_time or 1.0, a.device)
+    elif a.study == "plate-convergence":
+        plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time or 0.62, a.device,
                           a.hourglass)
     elif a.study == "winkler-convergence":
         winkler_convergence(a.spacings or [0.0066667, 0.005, 0.0033333], Path(a.out), a.device)

@@ -23,6 +23,7 @@ from __future__ import annotations
 import ctypes
 import os
 import threading
+import warnings
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
@@ -212,13 +213,25 @@ class LaunchPlan:
         self._items.append(fn)
 
     def compile(self) -> bool:
-        """On the CPU with a split plan, record it as the main and worker thread's CPU graphs (see the module
-        docstring); returns whether it did. Later :meth:`run` calls replay the graphs."""
+        """On the CPU, record the plan as CPU graphs: the main and the worker thread's where launches are split
+        (see the module docstring), else one; returns whether it did. Later :meth:`run` calls replay them."""
         if self._graphs is not None:
             return True
-        if not self._split or not cpu_graphs_enabled() or not any(isinstance(i, tuple) for i in self._items):
+        if wp.get_device(self.device).is_cuda or not cpu_graphs_enabled():
             return False
-        worker = _CpuWorker.get()
+        try:
+            if any(isinstance(i, tuple) for i in self._items):
+                self._graphs = self._capture(_CpuWorker.get())
+            else:  # nothing split (one thread, or a small model): one graph, still without Python per launch
+                with wp.ScopedCapture(device=self.device) as serial:
+                    self._run_items()
+                self._graphs = (serial.graph, None)
+        except Exception as e:  # a Warp without CPU graphs (before 1.19) or without the sync kernels' builtins
+            warnings.warn(f"icesph: CPU graphs unavailable ({e}); launching through a thread pool", stacklevel=2)
+            return False
+        return True
+
+    def _capture(self, worker: _CpuWorker):
         with wp.ScopedCapture(device=self.device) as main:
             for item in self._items:
                 if isinstance(item, tuple):
@@ -235,13 +248,19 @@ class LaunchPlan:
                     worker.wait_go.launch()
                     item[0].launch()
                     worker.post_done.launch()
-        self._graphs = (main.graph, side.graph)
-        return True
+        return main.graph, side.graph
 
     def run(self) -> None:
         if self._graphs is not None:
-            _CpuWorker.get().run(*self._graphs)
+            main, side = self._graphs
+            if side is None:
+                wp.capture_launch(main)
+            else:
+                _CpuWorker.get().run(main, side)
             return
+        self._run_items()
+
+    def _run_items(self) -> None:
         for item in self._items:
             if isinstance(item, tuple):
                 future = _pool().submit(item[0].launch)

@@ -3,8 +3,9 @@ r"""The solver: one explicit, second-order (velocity-Verlet, kick-drift-kick) st
 Given :math:`x^n, v^n, a^n, \rho^n, \sigma^n` (``state_in``), one step computes
 
 1. :math:`v^{n+1/2} = v^n + \tfrac{\Delta t}{2} a^n` (formed on the fly where it is needed);
-2. at :math:`x^n`, with the neighbour list built at the end of the previous step: the velocity gradient
-   :math:`L^{n+1/2}`, :math:`\rho^{n+1} = \rho^n + \Delta t\,\dot\rho`, and
+2. on the mid-step separations :math:`x^n_{ij} + \tfrac{\Delta t}{2} v^{n+1/2}_{ij}`, with the neighbour list
+   built at the end of the previous step: the velocity gradient :math:`L^{n+1/2}`,
+   :math:`\rho^{n+1} = \rho^n + \Delta t\,\dot\rho`, and
    :math:`x^{n+1} = x^n + \Delta t\,(v^{n+1/2} + \text{XSPH})` (:mod:`icesph.sph.rates`);
 3. the constitutive update :math:`\sigma^{n+1} = \sigma^n + \Delta t\,\dot\sigma(\sigma^n, L^{n+1/2})`
    (:mod:`icesph.materials.kernels`);
@@ -15,7 +16,9 @@ Given :math:`x^n, v^n, a^n, \rho^n, \sigma^n` (``state_in``), one step computes
    (:mod:`icesph.sph.momentum`).
 
 For a linear elastic solid this is the Störmer-Verlet scheme: second order and symplectic (the energy test
-checks that). :meth:`Solver.step` replays a recorded launch plan (:mod:`icesph.integration.launcher`): no allocation,
+checks that). Taking the rates on the mid-step separations is what keeps the strain second order too: on the
+start-of-step ones the plate's period moved linearly with dt, by 0.04% between cfl = 0.3 and 0.6; now by
+0.001% (test_shipped_cases). :meth:`Solver.step` replays a recorded launch plan (:mod:`icesph.integration.launcher`): no allocation,
 no host copy, no branch on device data, so it can be captured into a CUDA graph (:meth:`Solver.capture`).
 """
 

@@ -132,9 +132,9 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
                         if wp.dot(x0ij, x0ij) < p.support_sq:
                             # the part of the pair's relative velocity that the two velocity gradients do
                             # not predict (zero for any quadratic velocity field): a zig-zag (hourglass)
-                            # mode; on the positions the gradients were taken at (the start of the step),
-                            # so that it is exactly zero for a linear field
-                            e = vij - (F(0.5) * (li + grad_v[j])) * (xsi - x_start[j])
+                            # mode; on the separation the gradients were taken at (half-way through the
+                            # step, see the rates pass), so that it is exactly zero for a linear field
+                            e = vij - (F(0.5) * (li + grad_v[j])) * (xsi - x_start[j] + half_dt * vij)
                             # a pair counts as much as its weaker particle is intact: a crack is no hourglass
                             share = wp.min(gi, stiffness[j]) / gi
                             hg_rate += (share * mass[j] / rhoj * dwdr_r) * e

@@ -1,7 +1,9 @@
 r"""First pair pass of a step: velocity gradient, continuity, XSPH and the position update.
 
 For a solid particle :math:`i`, with half-step velocities :math:`v^{n+1/2} = v^n + \tfrac{\Delta t}{2} a^n`
-(formed on the fly for every neighbour), :math:`x_{ij} = x_i - x_j`, :math:`V_j = m_j/\rho_j`:
+(formed on the fly for every neighbour), the mid-step separation
+:math:`x_{ij} = x^n_i - x^n_j + \tfrac{\Delta t}{2}(v_i - v_j)^{n+1/2}` (which centres the rates in time: the
+step is second order in the strain too) and :math:`V_j = m_j/\rho_j`:
 
 * Velocity gradient :math:`L_i = \nabla v` (:math:`L_{ab} = \partial v_a/\partial x_b`), either
 
@@ -121,7 +123,15 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
             g_near = stiffness[i]
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
-            xij = xi - x[j]
+            vj = V()
+            is_solid = j < solid_count
+            if is_solid:
+                vj = v[j] + half_dt * a[j]
+            else:
+                vj = body_velocity[body[j]]
+            # the pair's separation half-way through the step, x + dt/2 v^{n+1/2}: the velocity gradient and
+            # the density rate are then centred in time, as the half-step velocities are (second order)
+            xij = xi - x[j] + half_dt * (vi - vj)
             r2 = wp.dot(xij, xij)
             if r2 >= p.support_sq:
                 continue
@@ -133,12 +143,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
                     g_near = wp.min(g_near, stiffness[j])
                 else:
                     g_near = F(0.0)  # next to a body, whose contact the velocity gradient does not see as strain
-            vj = V()
-            is_solid = j < solid_count
-            if is_solid:
-                vj = v[j] + half_dt * a[j]
-            else:
-                vj = body_velocity[body[j]]
+            if not is_solid:
                 nj = normal[j]
                 if i < solid_count:
                     nj = contact_normal(nj, surface_dir[i], p)

@@ -2,6 +2,7 @@
 
     python -m icesph.cases.validation plate-convergence [--spacings 0.004 0.002 0.001] [--hourglass Z] [--out DIR]
     python -m icesph.cases.validation plate-timestep [--cfls 0.3 0.45 0.6 0.75]
+    python -m icesph.cases.validation ice-timestep [--cfls 0.3 0.6] [--cases three-point-bending sloping-structure ...]
     python -m icesph.cases.validation cantilever-convergence [--spacings 0.05 0.04 0.025 0.02] [--hourglass Z]
     python -m icesph.cases.validation bending-rate [--spacings 0.00875] [--speeds 0.1 0.05 0.02 0.01 0.005]
     python -m icesph.cases.validation winkler-convergence [--spacings 0.0066667 0.005 0.0033333]
@@ -27,7 +28,7 @@ from ..analysis import oscillation_period, relative_l2
 from ..config import load_case
 from ..run import run_case
 
-__all__ = ["plate_timestep", "plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
+__all__ = ["ice_timestep", "plate_timestep", "plate_convergence", "cantilever_convergence", "bending_rate", "winkler_convergence", "sloping_structure",
            "first_break", "winkler_load", "bending_fracture_energy", "bending_hourglass"]
 
 
@@ -96,6 +97,38 @@ def plate_timestep(cfls, out: Path, end_time: float, device: str) -> None:
            f"The shipped oscillating plate (dx = 0.002 m, hourglass control zeta = 2) over {end_time:g} s at several "
            "Courant numbers dt = cfl h / (c_p + |v|_max). The period and the energy the viscosity leaves show the "
            "time error; the wall times are from the machine that ran the study (noisy: compare within a table).")
+
+
+def ice_timestep(cases, cfls, out: Path, device: str, runs: Path) -> None:
+    """The shipped ice cases, full length, at several Courant numbers: every figure of their checks, to see
+    whether contact and fracture allow a larger time step than the shipped one. A run whose case file
+    (the shipped case with numerics.cfl set) is already complete in ``runs/<case>_cfl<cfl>`` is tabulated,
+    not run again."""
+    import json
+
+    from ..io.timeseries import read_timeseries
+    from ..run import RunResult
+    from .registry import case_module
+
+    rows = []
+    for name in cases:
+        mod = case_module(load_case(name).setup.kind)
+        for cfl in cfls:
+            cfg = load_case(name, [f"numerics.cfl={cfl}"])
+            where = runs / f"{name}_cfl{cfl:g}"
+            done = where / "summary.json"
+            if done.is_file() and json.loads(done.read_text())["status"] == "completed" \
+                    and load_case(where / "case.toml") == cfg:
+                res = RunResult(where, json.loads(done.read_text()), read_timeseries(where / "timeseries.csv"))
+            else:
+                res = run_case(cfg, where, device=device, progress=False, overwrite=True, plots=False)
+            for c in mod.check(where, res.series, cfg):
+                rows.append([name, cfl, res.summary["dt"], c.name, c.measured, c.reference,
+                             "PASS" if c.passed else "FAIL", res.summary["wall_seconds"]])
+    _write(out, "ice_timestep", ["case", "cfl", "dt [s]", "metric", "measured", "reference", "result", "wall [s]"],
+           rows,
+           "The shipped ice cases at full length with numerics.cfl set (they ship 0.3): the figures of their "
+           f"checks, row by row. Runs kept in {runs}/<case>_cfl<cfl>.")
 
 
 def cantilever_convergence(spacings, out: Path, device: str, hourglass: float | None = None) -> None:
@@ -356,29 +389,40 @@ def first_break(spacings, angles, out: Path, device: str, fracture_energy: float
            + (f" Hourglass control zeta = {hourglass:g}." if hourglass is not None else ""))
 
 
+DEFAULT_SLOPING = ["sloping-structure", "sloping-structure-31mpa"]
+DEFAULT_CFLS = [0.3, 0.45, 0.6, 0.75]
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("study", choices=["plate-timestep", "plate-convergence", "cantilever-convergence", "bending-rate",
+    p.add_argument("study", choices=["ice-timestep", "plate-timestep", "plate-convergence", "cantilever-convergence", "bending-rate",
                                       "winkler-convergence", "winkler-load", "sloping-structure", "first-break",
                                       "bending-fracture-energy", "bending-hourglass"])
     p.add_argument("--fracture-energy", type=float,
                    help="G_f [J/m^2]: bending-fracture-energy (default 2.94); first-break: soften by it")
     p.add_argument("--angles", nargs="+", type=float, help="first-break: slope angles [deg]")
-    p.add_argument("--cases", nargs="+", default=["sloping-structure", "sloping-structure-31mpa"])
+    p.add_argument("--cases", nargs="+", default=DEFAULT_SLOPING,
+                   help="sloping-structure (default: its two sets), ice-timestep (default: also the bend)")
     p.add_argument("--runs", default="runs", help="sloping-structure: where the runs are kept")
     p.add_argument("--reuse", action="store_true", help="sloping-structure: tabulate completed runs found in --runs")
     p.add_argument("--speeds", nargs="+", type=float)
     p.add_argument("--travel", type=float, default=0.0009, help="bending-rate: bearing travel [m]")
     p.add_argument("--spacings", nargs="+", type=float)
     p.add_argument("--velocity-fraction", type=float, default=0.005)
-    p.add_argument("--cfls", nargs="+", type=float, default=[0.3, 0.45, 0.6, 0.75], help="plate-timestep: Courant numbers")
+    p.add_argument("--cfls", nargs="+", type=float, default=DEFAULT_CFLS,
+                   help="plate-timestep (default 0.3 0.45 0.6 0.75), ice-timestep (default 0.3 0.6): Courant numbers")
     p.add_argument("--zetas", nargs="+", type=float, default=[0.0, 1.0, 2.0], help="bending-hourglass: zeta values")
     p.add_argument("--hourglass", type=float, help="plate/cantilever-convergence, first-break: numerics.hourglass (default: the case's)")
     p.add_argument("--end-time", type=float, help="simulated time [s] (plate-convergence: 0.62, plate-timestep: 1)")
     p.add_argument("--device", default="cpu")
     p.add_argument("--out", default="docs/results")
     a = p.parse_args(argv)
-    if a.study == "plate-timestep":
+    if a.study == "ice-timestep":
+        cases = a.cases if a.cases != DEFAULT_SLOPING else ["three-point-bending", "sloping-structure",
+                                                             "sloping-structure-31mpa"]
+        ice_timestep(cases, a.cfls if a.cfls != DEFAULT_CFLS else [0.3, 0.6], Path(a.out), a.device,
+                     Path(a.runs) / "timestep")
+    elif a.study == "plate-timestep":
         plate_timestep(a.cfls, Path(a.out), a.end_time or 1.0, a.device)
     elif a.study == "plate-convergence":
         plate_convergence(a.spacings or [0.004, 0.002, 0.001], Path(a.out), a.velocity_fraction, a.end_time or 0.62, a.device,

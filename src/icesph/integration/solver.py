@@ -38,7 +38,7 @@ from ..neighbors import NeighborList
 from ..sph.kernel_function import kernel_normalisation, kernel_value
 from ..sph.momentum import momentum_kernel
 from ..sph.params import sph_params_type
-from ..sph.rates import rates_kernel
+from ..sph.rates import midstep_kernel, rates_kernel
 from ..state import Model, State
 from ..types import mat_type, vec_type
 from ..water.forces import Water, up_axis
@@ -117,6 +117,8 @@ class Solver:
         max_nbr = options.max_neighbors or _default_max_neighbors(model.dim, (2.0 * h + skin) / (2.0 * model.spacing))
         self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin)
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
+        #: mid-step positions x^n + dt/2 v^{n+1/2}, formed at the start of each step (:mod:`icesph.sph.rates`)
+        self.x_mid = wp.zeros(n, dtype=vec_type(F), device=dev)
         self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
         self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
         #: S = sigma B / rho^2 of every particle at the last force evaluation (:mod:`icesph.sph.pair`)
@@ -137,6 +139,7 @@ class Solver:
         self._scratch_step = wp.zeros(1, dtype=wp.int32, device=dev)
 
         artificial = options.stress_eps > 0.0
+        self._midstep = midstep_kernel(F)
         self._rates = rates_kernel(model.dim, F, options.velocity_gradient, options.kernel_correction, artificial)
         self._constitutive = constitutive_kernel(model.dim, F, self._material_device, options.kernel_correction)
         self._dummy = dummy_stress_kernel(model.dim, F)
@@ -200,8 +203,15 @@ class Solver:
             [m.body_velocity],
         )
         plan.add(
+            self._midstep, m.particle_count,
+            [s_in.particle_x, s_in.particle_v, s_in.particle_a, m.particle_body, m.body_velocity, m.solid_count,
+             params],
+            [self.x_mid],
+            offset=0,
+        )
+        plan.add(
             self._rates, m.particle_count,
-            [s_in.particle_x, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
+            [s_in.particle_x, self.x_mid, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
              m.particle_body, m.body_velocity, m.particle_normal, self.stress_term, self.art_stress, self.shear_stiffness, nb.count, nb.index,
              m.solid_count, m.strained_count, params],
             [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction,
@@ -231,7 +241,7 @@ class Solver:
             self._momentum, m.solid_count,
             [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, self.stress_term,
              self.art_stress, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
-             self.grad_v, self.shear_stiffness_near, m.particle_x0, s_in.particle_x, self.surface_dir, m.solid_count,
+             self.grad_v, self.shear_stiffness_near, m.particle_x0, self.x_mid, self.surface_dir, m.solid_count,
              m.strained_count, self.F(kick), self.speed_limit, self.params],
             [s_out.particle_v, s_out.particle_a, step_out, self.unstable, self.hourglass],
             offset=0,

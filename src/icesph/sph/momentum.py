@@ -63,7 +63,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         grad_v: wp.array(dtype=M),
         stiffness: wp.array(dtype=F),
         x0: wp.array(dtype=V),
-        x_start: wp.array(dtype=V),
+        x_mid: wp.array(dtype=V),
         surface_dir: wp.array(dtype=V),
         solid_count: int,
         strained_count: int,
@@ -93,12 +93,12 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         li = M()
         gi = F(0.0)
         x0i = V()
-        xsi = V()
+        xmi = V()
         if wp.static(hourglass):
             li = grad_v[i]
             gi = stiffness[i]
             x0i = x0[i]
-            xsi = x_start[i]
+            xmi = x_mid[i]
         covered = int(0)  # an ice particle sits right above this one (its top face is not the sheet's top)
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
@@ -134,7 +134,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
                             # not predict (zero for any quadratic velocity field): a zig-zag (hourglass)
                             # mode; on the separation the gradients were taken at (half-way through the
                             # step, see the rates pass), so that it is exactly zero for a linear field
-                            e = vij - (F(0.5) * (li + grad_v[j])) * (xsi - x_start[j] + half_dt * vij)
+                            e = vij - (F(0.5) * (li + grad_v[j])) * (xmi - x_mid[j])
                             # a pair counts as much as its weaker particle is intact: a crack is no hourglass
                             share = wp.min(gi, stiffness[j]) / gi
                             hg_rate += (share * mass[j] / rhoj * dwdr_r) * e

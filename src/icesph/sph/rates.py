@@ -51,9 +51,40 @@ from .kernel_function import cubic_spline
 from .pair import contact_normal_func, pair_terms
 from .params import sph_params_type
 
-__all__ = ["rates_kernel", "GRADIENTS"]
+__all__ = ["rates_kernel", "midstep_kernel", "GRADIENTS"]
 
 GRADIENTS = ("sfdi", "sph")
+
+
+@functools.cache
+def midstep_kernel(F):
+    r"""Every particle's mid-step position :math:`x^n + \tfrac{\Delta t}{2} v^{n+1/2}` (a body particle's with its
+    body's velocity): the rates pass and the hourglass control take the pair separations from it."""
+    V = vec_type(F)
+    P = sph_params_type(F)
+
+    @wp.kernel(module="unique")
+    def midstep(
+        tid_offset: int,
+        x: wp.array(dtype=V),
+        v: wp.array(dtype=V),
+        a: wp.array(dtype=V),
+        body: wp.array(dtype=wp.int32),
+        body_velocity: wp.array(dtype=V),
+        solid_count: int,
+        p: P,
+        x_mid: wp.array(dtype=V),
+    ):
+        i = wp.tid() + tid_offset
+        half_dt = F(0.5) * p.dt
+        vi = V()
+        if i < solid_count:
+            vi = v[i] + half_dt * a[i]
+        else:
+            vi = body_velocity[body[i]]
+        x_mid[i] = x[i] + half_dt * vi
+
+    return midstep
 
 
 @functools.cache
@@ -71,6 +102,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
     def rates(
         tid_offset: int,
         x: wp.array(dtype=V),
+        x_mid: wp.array(dtype=V),
         v: wp.array(dtype=V),
         a: wp.array(dtype=V),
         rho: wp.array(dtype=F),
@@ -110,6 +142,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
         else:
             vi = v[i] + half_dt * a[i]
         xi = x[i]
+        xmi = x_mid[i]
         rhoi = rho[i]
         drho = F(0.0)
         xsph = V()
@@ -123,15 +156,9 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
             g_near = stiffness[i]
         for k in range(nbr_count[i]):
             j = nbr_index[i, k]
-            vj = V()
-            is_solid = j < solid_count
-            if is_solid:
-                vj = v[j] + half_dt * a[j]
-            else:
-                vj = body_velocity[body[j]]
             # the pair's separation half-way through the step, x + dt/2 v^{n+1/2}: the velocity gradient and
             # the density rate are then centred in time, as the half-step velocities are (second order)
-            xij = xi - x[j] + half_dt * (vi - vj)
+            xij = xmi - x_mid[j]
             r2 = wp.dot(xij, xij)
             if r2 >= p.support_sq:
                 continue
@@ -143,7 +170,12 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
                     g_near = wp.min(g_near, stiffness[j])
                 else:
                     g_near = F(0.0)  # next to a body, whose contact the velocity gradient does not see as strain
-            if not is_solid:
+            vj = V()
+            is_solid = j < solid_count
+            if is_solid:
+                vj = v[j] + half_dt * a[j]
+            else:
+                vj = body_velocity[body[j]]
                 nj = normal[j]
                 if i < solid_count:
                     nj = contact_normal(nj, surface_dir[i], p)

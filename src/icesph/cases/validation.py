@@ -102,8 +102,8 @@ def plate_timestep(cfls, out: Path, end_time: float, device: str) -> None:
 def ice_timestep(cases, cfls, out: Path, device: str, runs: Path) -> None:
     """The shipped ice cases, full length, at several Courant numbers: every figure of their checks, to see
     whether contact and fracture allow a larger time step than the shipped one. A run whose case file
-    (the shipped case with numerics.cfl set) is already complete in ``runs/<case>_cfl<cfl>`` is tabulated,
-    not run again."""
+    (the shipped case with numerics.cfl set) is already complete in ``runs/timestep/<case>_cfl<cfl>`` is tabulated,
+    not run again; so is the shipped case's own run in ``runs/<case>``."""
     import json
 
     from ..io.timeseries import read_timeseries
@@ -115,11 +115,14 @@ def ice_timestep(cases, cfls, out: Path, device: str, runs: Path) -> None:
         mod = case_module(load_case(name).setup.kind)
         for cfl in cfls:
             cfg = load_case(name, [f"numerics.cfl={cfl}"])
-            where = runs / f"{name}_cfl{cfl:g}"
-            done = where / "summary.json"
-            if done.is_file() and json.loads(done.read_text())["status"] == "completed" \
-                    and load_case(where / "case.toml") == cfg:
-                res = RunResult(where, json.loads(done.read_text()), read_timeseries(where / "timeseries.csv"))
+            where = runs / "timestep" / f"{name}_cfl{cfl:g}"
+            for kept in (runs / name, where):  # the shipped case's own run (runs/<case>) counts too
+                done = kept / "summary.json"
+                if done.is_file() and json.loads(done.read_text())["status"] == "completed" \
+                        and load_case(kept / "case.toml") == cfg:
+                    where = kept
+                    res = RunResult(kept, json.loads(done.read_text()), read_timeseries(kept / "timeseries.csv"))
+                    break
             else:
                 res = run_case(cfg, where, device=device, progress=False, overwrite=True, plots=False)
             for c in mod.check(where, res.series, cfg):
@@ -128,7 +131,7 @@ def ice_timestep(cases, cfls, out: Path, device: str, runs: Path) -> None:
     _write(out, "ice_timestep", ["case", "cfl", "dt [s]", "metric", "measured", "reference", "result", "wall [s]"],
            rows,
            "The shipped ice cases at full length with numerics.cfl set (they ship 0.3): the figures of their "
-           f"checks, row by row. Runs kept in {runs}/<case>_cfl<cfl>.")
+           f"checks, row by row. Runs kept in {runs}/timestep/<case>_cfl<cfl> (or {runs}/<case> for the shipped one).")
 
 
 def cantilever_convergence(spacings, out: Path, device: str, hourglass: float | None = None) -> None:
@@ -420,8 +423,7 @@ def main(argv=None) -> int:
     if a.study == "ice-timestep":
         cases = a.cases if a.cases != DEFAULT_SLOPING else ["three-point-bending", "sloping-structure",
                                                              "sloping-structure-31mpa"]
-        ice_timestep(cases, a.cfls if a.cfls != DEFAULT_CFLS else [0.3, 0.6], Path(a.out), a.device,
-                     Path(a.runs) / "timestep")
+        ice_timestep(cases, a.cfls if a.cfls != DEFAULT_CFLS else [0.3, 0.6], Path(a.out), a.device, Path(a.runs))
     elif a.study == "plate-timestep":
         plate_timestep(a.cfls, Path(a.out), a.end_time or 1.0, a.device)
     elif a.study == "plate-convergence":

@@ -61,3 +61,27 @@ def test_cpu_graphs_match_the_serial_path(monkeypatch):
     # 60 steps over two alternating plans, each split launch met once on each side, and no wait gave up
     assert c[launcher.GO] == c[launcher.SEEN_GO] == c[launcher.DONE] == c[launcher.SEEN_DONE] == 60 * splits
     assert launcher._CpuWorker.get().counters.numpy()[launcher.FAILED] == 0
+
+
+def test_a_failing_worker_stops_the_step_with_its_reason(monkeypatch):
+    # If the worker thread's graph fails, the main thread must not spin for minutes at its next meeting
+    # point: the worker releases it, and the step raises with the worker's error.
+    if not launcher.cpu_graphs_enabled():
+        pytest.skip("CPU graphs turned off")
+    import threading
+
+    real = launcher.wp.capture_launch
+
+    def failing_in_worker(graph, *args, **kwargs):
+        if threading.current_thread().name == "icesph-cpu-graph":
+            raise RuntimeError("injected failure")
+        return real(graph, *args, **kwargs)
+
+    launcher._CpuWorker._instance = None  # a fresh worker for this test, and a fresh one after it
+    monkeypatch.setattr(launcher.wp, "capture_launch", failing_in_worker)
+    try:
+        with pytest.raises(RuntimeError, match="injected failure"):
+            _plate_states(monkeypatch, "2", "1", steps=3)
+    finally:
+        monkeypatch.setattr(launcher.wp, "capture_launch", real)
+        launcher._CpuWorker._instance = None

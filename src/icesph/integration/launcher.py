@@ -96,8 +96,9 @@ _SYNC_SOURCE = {
 """,
 }
 
-#: spins of a wait inside a step before it gives up (minutes: only a bug gets there)
-_WAIT_SPINS = 1 << 36
+#: spins of a wait inside a step before it gives up (minutes, far beyond any half-step on a CPU: only a bug
+#: gets there; a worker that fails releases the waits at once instead)
+_WAIT_SPINS = 1 << 34
 #: spins of the worker's look-out between steps (about a millisecond) before it sleeps
 _PEEK_SPINS = 1 << 15
 
@@ -153,6 +154,7 @@ class _CpuWorker:
         values = ctypes.c_int64 * 8
         self._view = values.from_address(c.ptr)
         self._job = None
+        self._error: Exception | None = None
         self._wake = threading.Event()
         self._run_lock = threading.Lock()
         self._thread = threading.Thread(target=self._loop, name="icesph-cpu-graph", daemon=True)
@@ -162,19 +164,29 @@ class _CpuWorker:
         while True:
             self._peek.launch()
             if self._view[FOUND]:
-                wp.capture_launch(self._job)
+                try:
+                    wp.capture_launch(self._job)
+                except Exception as e:  # release the main thread's waits at once, and say why at its end
+                    self._error = e
+                    self._view[FAILED] = 1
+                    self._view[DONE] = 1 << 62
+                    return
             else:
                 self._wake.wait(0.05)
                 self._wake.clear()
 
     def run(self, main_graph, worker_graph) -> None:
         with self._run_lock:
+            if self._view[FAILED]:
+                raise RuntimeError(f"icesph: the CPU worker thread failed earlier ({self._error}); rerun with "
+                                   "ICESPH_CPU_GRAPHS=0")
             self._job = worker_graph
             self._wake.set()
             wp.capture_launch(main_graph)
             if self._view[FAILED]:
-                raise RuntimeError("icesph: the CPU worker thread did not meet the main thread within a step "
-                                   "(a wait ran out of spins); rerun with ICESPH_CPU_GRAPHS=0 and report it")
+                why = self._error or "a wait ran out of spins"
+                raise RuntimeError(f"icesph: the CPU worker thread did not meet the main thread within a step ({why}); "
+                                   "rerun with ICESPH_CPU_GRAPHS=0 and report it")
 
 
 class LaunchPlan:
@@ -221,11 +233,12 @@ class LaunchPlan:
             return False
         try:
             if any(isinstance(i, tuple) for i in self._items):
-                self._graphs = self._capture(_CpuWorker.get())
+                worker = _CpuWorker.get()
+                self._graphs = (*self._capture(worker), worker)  # the graphs hold this worker's counters
             else:  # nothing split (one thread, or a small model): one graph, still without Python per launch
                 with wp.ScopedCapture(device=self.device) as serial:
                     self._run_items()
-                self._graphs = (serial.graph, None)
+                self._graphs = (serial.graph, None, None)
         except Exception as e:  # a Warp without CPU graphs (before 1.19) or without the sync kernels' builtins
             warnings.warn(f"icesph: CPU graphs unavailable ({e}); launching through a thread pool", stacklevel=2)
             return False
@@ -252,11 +265,11 @@ class LaunchPlan:
 
     def run(self) -> None:
         if self._graphs is not None:
-            main, side = self._graphs
+            main, side, worker = self._graphs
             if side is None:
                 wp.capture_launch(main)
             else:
-                _CpuWorker.get().run(main, side)
+                worker.run(main, side)
             return
         self._run_items()
 

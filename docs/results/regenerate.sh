@@ -16,7 +16,9 @@ for c in "${cases[@]}"; do
     mkdir -p "$dest"
     status=0
     { echo "# produced by: icesph check $c"; "$ICESPH" check "$c" --out "$out" --overwrite 2>&1; } > "$dest/check.txt.part" || status=$?
-    mv "$dest/check.txt.part" "$dest/check.txt"
+    # Warp's note that this machine has no CUDA driver is not part of the result
+    grep -v "Warp CUDA warning" "$dest/check.txt.part" > "$dest/check.txt" || true
+    rm "$dest/check.txt.part"
     cp "$out"/*.png "$out/case.toml" "$out/summary.json" "$dest/"
     echo "$c: check exit status $status -> $dest/check.txt"
 done

@@ -130,7 +130,7 @@ def ice_timestep(cases, cfls, out: Path, device: str, runs: Path) -> None:
                              "PASS" if c.passed else "FAIL", res.summary["wall_seconds"]])
     _write(out, "ice_timestep", ["case", "cfl", "dt [s]", "metric", "measured", "reference", "result", "wall [s]"],
            rows,
-           "The shipped ice cases at full length with numerics.cfl set (they ship 0.3): the figures of their "
+           "The shipped ice cases at full length with numerics.cfl set: the figures of their "
            f"checks, row by row. Runs kept in {runs}/timestep/<case>_cfl<cfl> (or {runs}/<case> for the shipped one).")
 
 

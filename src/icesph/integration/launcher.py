@@ -35,11 +35,19 @@ _POOL: ThreadPoolExecutor | None = None
 
 
 def cpu_threads() -> int:
-    """Worker threads for CPU launches: ICESPH_THREADS, else min(2, cores). 1 disables splitting."""
+    """Threads for CPU launches: ICESPH_THREADS, else min(2, the cores this process may run on: a batch
+    scheduler's allocation or ``taskset`` counts, not the machine's). 1 disables splitting.
+
+    The two threads meet by spinning (module docstring), so they must have a core each: runs side by side
+    on a machine with fewer than two free cores per run should set ICESPH_THREADS=1."""
     env = os.environ.get("ICESPH_THREADS")
     if env:
         return max(1, int(env))
-    return max(1, min(2, os.cpu_count() or 1))
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(2, cores))
 
 
 def cpu_graphs_enabled() -> bool:

@@ -25,5 +25,5 @@ export PYTHONPATH=/tmp/pylib:$PWD/src
 python -c "import warp as wp; wp.init(); print('cuda devices:', wp.get_cuda_device_count())" | tee "$OUT/device.txt"
 nvidia-smi --query-gpu=name,memory.total --format=csv >> "$OUT/device.txt" || true
 timeout 300 python -m pytest -q tests -x -k "cuda" 2>&1 | tail -30 > "$OUT/tests_cuda.txt" || true
-timeout 240 python benchmarks/bench.py --device cuda --precision float32 --sizes 1e4 1e5 1e6 4e6 \
+timeout 240 python benchmarks/bench.py --device cuda --precision float32 --sizes 1e4 1e5 1e6 4e6 --plate-repeat 1 \
     --out "$OUT/gpu" 2>&1 | tail -20 > "$OUT/bench.txt" || true

@@ -17,8 +17,8 @@ Given :math:`x^n, v^n, a^n, \rho^n, \sigma^n` (``state_in``), one step computes
 
 For a linear elastic solid this is the Störmer-Verlet scheme: second order and symplectic (the energy test
 checks that). Taking the rates on the mid-step separations is what keeps the strain second order too: on the
-start-of-step ones the plate's period moved linearly with dt, by 0.04% between cfl = 0.3 and 0.6; now by
-0.001% (test_shipped_cases). :meth:`Solver.step` replays a recorded launch plan (:mod:`icesph.integration.launcher`): no allocation,
+start-of-step ones the plate's period moved linearly with dt, by 3.6e-4 between cfl = 0.3 and 0.6; now by
+7e-6 (docs/results/plate_timestep.md; test_shipped_cases halves dt). :meth:`Solver.step` replays a recorded launch plan (:mod:`icesph.integration.launcher`): no allocation,
 no host copy, no branch on device data, so it can be captured into a CUDA graph (:meth:`Solver.capture`).
 """
 

@@ -259,10 +259,8 @@ class LaunchPlan:
                     worker.post_go.launch()
                     item[1].launch()
                     worker.wait_done.launch()
-                elif callable(item) and not isinstance(item, wp.Launch):
-                    item()
                 else:
-                    item.launch()
+                    _run_serial(item)
         with wp.ScopedCapture(device=self.device) as side:
             for item in self._items:
                 if isinstance(item, tuple):
@@ -287,7 +285,13 @@ class LaunchPlan:
                 future = _pool().submit(item[0].launch)
                 item[1].launch()
                 future.result()
-            elif callable(item) and not isinstance(item, wp.Launch):
-                item()
             else:
-                item.launch()
+                _run_serial(item)
+
+
+def _run_serial(item) -> None:
+    """Run one unsplit plan item: a recorded launch or a plain call."""
+    if isinstance(item, wp.Launch):
+        item.launch()
+    else:
+        item()

@@ -82,11 +82,14 @@ def _kernels(F, mat):
 
 
 class Diagnostics:
-    """Energies, probes and body loads of ``model``; :meth:`sample` returns them as a dict of floats.
+    r"""Energies, probes and body loads of ``model``; :meth:`sample` returns them as a dict of floats.
 
     With ``body_impulse`` (the solver's per-body-particle impulse, :mod:`icesph.bodies.forces`), each body
     ``b`` adds ``b_fx, b_fy`` (``b_fz`` in 3D): the mean ice force on it since the previous sample [N] (per
-    metre in 2D; zero at the first sample), and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m].
+    metre in 2D; zero at the first sample), in 3D ``b_mx, b_my, b_mz``: the mean ice moment on it about its
+    ``moment_reference`` [N m] (the bodies only translate, so each particle's lever arm is the same at every
+    step: :math:`M = \sum_d (X_d - X_{ref}) \times I_d / \Delta t` exactly, with the impulses :math:`I_d`),
+    and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m].
     A plastic material adds ``eps_p_max``, the largest accumulated plastic strain in the solid, and
     ``eps_p_max_x0, eps_p_max_y0`` (``_z0``): the reference position of the particle that holds it [m].
     Each of the case's ``monitors`` (:class:`icesph.cases.common.Monitor`) adds its own columns.
@@ -99,6 +102,13 @@ class Diagnostics:
         self.body_impulse = body_impulse
         self.last_sample_time = 0.0
         self._body_of = model.host["body"][model.solid_count:]
+        x_body = model.host["x0"][model.solid_count:]
+        self._lever = np.zeros_like(x_body)
+        for b, body in enumerate(model.bodies):
+            mine = self._body_of == b
+            ref = body.moment_reference
+            ref = x_body[mine].mean(axis=0) if ref is None else np.asarray(ref, float)
+            self._lever[mine] = x_body[mine] - ref
         self.plastic = hasattr(model.material, "cohesion_at")
         F, dev = model.scalar, model.device
         self._energies, self._probe_kernel = _kernels(F, model.material.device(F))
@@ -129,7 +139,10 @@ class Diagnostics:
             names += ["eps_p_max"] + [f"eps_p_max_{a}0" for a in axes]
         if self.body_impulse is not None:
             for b in self.model.bodies:
-                names += [f"{b.name}_f{a}" for a in axes] + [f"{b.name}_u{a}" for a in axes]
+                names += [f"{b.name}_f{a}" for a in axes]
+                if self.model.dim == 3:
+                    names += [f"{b.name}_m{a}" for a in axes]
+                names += [f"{b.name}_u{a}" for a in axes]
         for mon in self.monitors:
             names += list(mon.columns)
         return names
@@ -165,16 +178,24 @@ class Diagnostics:
         if self.body_impulse is not None and m.bodies:
             dim = m.dim
             per_body = np.zeros((len(m.bodies), 3))
-            np.add.at(per_body, self._body_of, self.body_impulse.numpy()[: len(self._body_of)].astype(np.float64))
+            impulse = self.body_impulse.numpy()[: len(self._body_of)].astype(np.float64)
+            np.add.at(per_body, self._body_of, impulse)
+            per_body_m = np.zeros((len(m.bodies), 3))
+            if dim == 3:
+                np.add.at(per_body_m, self._body_of, np.cross(self._lever, impulse))
 
             elapsed = time - self.last_sample_time
             force = per_body / elapsed if elapsed > 0 else np.zeros_like(per_body)
+            moment = per_body_m / elapsed if elapsed > 0 else np.zeros_like(per_body_m)
             self.body_impulse.zero_()
             self.last_sample_time = time
             for b, body in enumerate(m.bodies):
                 u = body.displacement_at(time)
                 for a in range(dim):
                     out[f"{body.name}_f{'xyz'[a]}"] = float(force[b, a])
+                if dim == 3:
+                    for a in range(3):
+                        out[f"{body.name}_m{'xyz'[a]}"] = float(moment[b, a])
                 for a in range(dim):
                     out[f"{body.name}_u{'xyz'[a]}"] = float(u[a])
         if self.monitors:

@@ -41,7 +41,9 @@ class Body:
     adhesion); ``"coulomb"``: the same unilateral push plus Coulomb friction of coefficient ``friction``
     (:mod:`icesph.sph.momentum`): each pair pushing with :math:`f_n` also drags the ice particle against its
     sliding on the body by up to :math:`\mu f_n`, and by less where that would reverse the sliding within
-    the step, which is sticking; ``"paper"``: the plain Eq. 6/9 pair force. With the paper's coupling the copied stress
+    the step, which is sticking; ``"paper"``: the plain Eq. 6/9 pair force. moment_reference: the point
+    [m] (3,) at t = 0, moving with the body, that the ice moment on it is taken about (3D; default the
+    centroid of its particles). With the paper's coupling the copied stress
     tensor transmits tangential forces too, and where the body's lattice surface is curved (a bearing, a
     hull) the ice locks into its steps at the particle scale: in three-point bending the supports then
     act as pins, not rollers.
@@ -53,6 +55,7 @@ class Body:
     kind: str = "dummy"
     contact: str = "frictionless"
     friction: float = 0.0
+    moment_reference: tuple[float, float, float] | None = None
 
     def __post_init__(self):
         if self.kind not in ("dummy", "clamp"):

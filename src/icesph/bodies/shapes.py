@@ -6,8 +6,10 @@ inside the shape whose depth below its surface is less than ``layers * dx``: a s
 kernel support needs (3 layers for h = 1.3 dx, support 2.6 dx), however large the body. A disc is instead
 made of concentric rings at depths ``(k + 1/2) dx`` with about ``dx`` between neighbours, so its surface is
 round at the particle scale: a lattice disc has flat steps, and a beam resting on a step is pinned, not
-supported on a roller. In 2D the shapes live in the xy plane; in 3D a disc is a cylinder along z and a
-polygon a prism along z, both over ``z_range`` (lattice along z).
+supported on a roller. In 2D the shapes live in the xy plane; in 3D a disc is a cylinder and a polygon a
+prism along ``axis`` (x, y or z; z by default), both over ``z_range`` along that axis (lattice along it),
+with their in-plane coordinates taken in cyclic order: (x, y) for an axis along z, (y, z) along x,
+(z, x) along y. A closed triangle mesh (a hull) is :class:`icesph.bodies.mesh.TriangleMesh`.
 """
 
 from __future__ import annotations
@@ -16,7 +18,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals"]
+__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals", "plane_axes"]
+
+
+def plane_axes(axis: str, dim: int) -> tuple[int, int, int]:
+    """(first in-plane, second in-plane, axis) coordinate indices of a disc or polygon along ``axis``."""
+    if dim == 2 or axis == "z":
+        return 0, 1, 2
+    if axis == "x":
+        return 1, 2, 0
+    if axis == "y":
+        return 2, 0, 1
+    raise ValueError(f"axis must be 'x', 'y' or 'z', got {axis!r}")
 
 
 @dataclass(frozen=True)
@@ -36,43 +49,52 @@ class Box:
 
 @dataclass(frozen=True)
 class Disc:
-    """Disc of ``radius`` [m] about ``center`` [m] (3,); in 3D a cylinder along z over ``z_range`` [m]."""
+    """Disc of ``radius`` [m] about ``center`` [m] (3,); in 3D a cylinder along ``axis`` over ``z_range`` [m]
+    (the extent along that axis)."""
 
     center: tuple[float, float, float]
     radius: float
     z_range: tuple[float, float] = (0.0, 0.0)
+    axis: str = "z"
 
     def bounds(self, dim):
-        c = np.asarray(self.center, float)
-        lo = np.array([c[0] - self.radius, c[1] - self.radius, self.z_range[0]])
-        hi = np.array([c[0] + self.radius, c[1] + self.radius, self.z_range[1]])
+        a, b, c = plane_axes(self.axis, dim)
+        ctr = np.asarray(self.center, float)
+        lo, hi = np.zeros(3), np.zeros(3)
+        lo[[a, b]], hi[[a, b]] = ctr[[a, b]] - self.radius, ctr[[a, b]] + self.radius
+        lo[c], hi[c] = self.z_range
         return lo[:dim], hi[:dim]
 
     def depth(self, x: np.ndarray, dim: int) -> np.ndarray:
-        c = np.asarray(self.center, float)
-        d = self.radius - np.hypot(x[:, 0] - c[0], x[:, 1] - c[1])
+        a, b, c = plane_axes(self.axis, dim)
+        ctr = np.asarray(self.center, float)
+        d = self.radius - np.hypot(x[:, a] - ctr[a], x[:, b] - ctr[b])
         if dim == 3:
-            d = np.minimum(d, np.minimum(x[:, 2] - self.z_range[0], self.z_range[1] - x[:, 2]))
+            d = np.minimum(d, np.minimum(x[:, c] - self.z_range[0], self.z_range[1] - x[:, c]))
         return d
 
 
 @dataclass(frozen=True)
 class Polygon:
-    """Simple polygon in the xy plane with ``vertices`` [m] ((k, 2), either orientation); in 3D a prism
-    along z over ``z_range`` [m]."""
+    """Simple polygon with ``vertices`` [m] ((k, 2), either orientation) in the plane normal to ``axis`` (the
+    xy plane by default); in 3D a prism along ``axis`` over ``z_range`` [m] (the extent along that axis)."""
 
     vertices: tuple[tuple[float, float], ...]
     z_range: tuple[float, float] = (0.0, 0.0)
+    axis: str = "z"
 
     def bounds(self, dim):
+        a, b, c = plane_axes(self.axis, dim)
         v = np.asarray(self.vertices, float)
-        lo = np.array([*v.min(axis=0), self.z_range[0]])
-        hi = np.array([*v.max(axis=0), self.z_range[1]])
+        lo, hi = np.zeros(3), np.zeros(3)
+        lo[[a, b]], hi[[a, b]] = v.min(axis=0), v.max(axis=0)
+        lo[c], hi[c] = self.z_range
         return lo[:dim], hi[:dim]
 
     def depth(self, x: np.ndarray, dim: int) -> np.ndarray:
+        ia, ib, ic = plane_axes(self.axis, dim)
         v = np.asarray(self.vertices, float)
-        p = x[:, :2]
+        p = x[:, [ia, ib]]
         a, b = v, np.roll(v, -1, axis=0)
         # distance to every edge
         ab = b - a
@@ -88,14 +110,15 @@ class Polygon:
             inside ^= crosses & (p[:, 0] < xc)
         d = np.where(inside, dist, -dist)
         if dim == 3:
-            d = np.minimum(d, np.minimum(x[:, 2] - self.z_range[0], self.z_range[1] - x[:, 2]))
+            d = np.minimum(d, np.minimum(x[:, ic] - self.z_range[0], self.z_range[1] - x[:, ic]))
         return d
 
 
 def _rings(disc: Disc, spacing: float, dim: int, layers: int) -> np.ndarray:
     from ..builder import check_count
 
-    c = np.asarray(disc.center, float)
+    ia, ib, ic = plane_axes(disc.axis, dim)
+    c = np.asarray(disc.center, float)[[ia, ib]]
     check_count([int(2 * np.pi * disc.radius / spacing) + 1, layers], spacing)
     pts = []
     for k in range(layers):
@@ -113,7 +136,11 @@ def _rings(disc: Disc, spacing: float, dim: int, layers: int) -> np.ndarray:
     z0, z1 = disc.z_range
     z = (np.arange(int(np.floor(z0 / spacing - 0.5)), int(np.ceil(z1 / spacing - 0.5)) + 1) + 0.5) * spacing
     z = z[(z > z0) & (z < z1)]
-    return np.array([[p[0], p[1], zz] for zz in z for p in xy]).reshape(-1, 3)
+    out = np.zeros((len(z) * len(xy), 3))
+    out[:, ia] = np.tile(xy[:, 0], len(z))
+    out[:, ib] = np.tile(xy[:, 1], len(z))
+    out[:, ic] = np.repeat(z, len(xy))
+    return out
 
 
 def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
@@ -131,7 +158,10 @@ def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
         axes.append(np.zeros(1))
     grid = np.meshgrid(*axes, indexing="ij")
     x = np.stack([g.ravel() for g in grid], axis=1)
-    depth = shape.depth(x, dim)
+    if hasattr(shape, "signed_depth"):  # a mesh: ask for the sign only near the surface
+        depth = shape.signed_depth(x, (layers + 1) * spacing)[0]
+    else:
+        depth = shape.depth(x, dim)
     keep = (depth > 0.0) & (depth < layers * spacing)
     return x[keep]
 
@@ -140,6 +170,8 @@ def shape_normals(shape, x: np.ndarray, spacing: float, dim: int) -> np.ndarray:
     """Outward unit normals (k, 3) of ``shape`` at the particles ``x``: minus the gradient of the depth
     below the surface (central differences over a quarter spacing), i.e. the direction to the nearest
     surface point."""
+    if hasattr(shape, "normals"):
+        return shape.normals(x)
     step = 0.25 * spacing
     grad = np.zeros((len(x), 3))
     for d in range(dim):

@@ -73,7 +73,7 @@ def _tags() -> set[str]:
     from ..cases.registry import CASES
     from .schema import MATERIAL_MODELS
 
-    return {*CASES, *MATERIAL_MODELS, "box", "disc", "polygon"}
+    return {*CASES, *MATERIAL_MODELS, "box", "disc", "polygon", "mesh", "hull"}
 
 
 def _format_error(err: dict) -> str:
@@ -111,11 +111,26 @@ def parse_case(table: dict, label: str = "case"):
         raise CaseError(f"{label}: " + ("\n  ".join([""] + lines) if len(lines) > 1 else lines[0])) from None
 
 
+def _absolute_mesh_paths(table: dict, case_file: Path) -> dict:
+    """Mesh files named relative to the case file, made absolute (so the case.toml written into an output
+    folder still finds them)."""
+    bodies = table.get("bodies")
+    if not isinstance(bodies, list):
+        return table
+    for body in bodies:
+        shape = body.get("shape") if isinstance(body, dict) else None
+        if isinstance(shape, dict) and shape.get("type") == "mesh" and isinstance(shape.get("file"), str):
+            f = Path(shape["file"]).expanduser()
+            if not f.is_absolute():
+                shape["file"] = str((case_file.parent / f).resolve())
+    return table
+
+
 def load_case(case: str | Path, overrides: list[str] | None = None):
     """Read, override and validate a case; returns the config."""
     table, label = read_case_table(case)
     table = apply_overrides(table, overrides or [])
-    return parse_case(table, label)
+    return parse_case(_absolute_mesh_paths(table, Path(label)), label)
 
 
 def resolved_toml(config) -> str:

@@ -137,16 +137,40 @@ class DiscShape(Strict):
     type: Literal["disc"]
     center: list[float] = Field(min_length=3, max_length=3, description="centre [m]")
     radius: float = Field(gt=0, description="radius [m]")
-    z_range: list[float] = Field([0.0, 0.0], min_length=2, max_length=2, description="3D: extent along z [m]")
+    axis: Literal["x", "y", "z"] = Field("z", description="3D: the cylinder's axis")
+    z_range: list[float] = Field([0.0, 0.0], min_length=2, max_length=2,
+                                 description="3D: extent along the axis [m] (named for the default axis, z)")
 
 
 class PolygonShape(Strict):
     type: Literal["polygon"]
-    vertices: list[list[float]] = Field(min_length=3, description="vertices (x, y) in the xy plane [m]")
-    z_range: list[float] = Field([0.0, 0.0], min_length=2, max_length=2, description="3D: extent along z [m]")
+    vertices: list[list[float]] = Field(
+        min_length=3, description="vertices in the plane normal to the axis [m]: (x, y) for axis z, (y, z) for x, "
+        "(z, x) for y")
+    axis: Literal["x", "y", "z"] = Field("z", description="3D: the prism's axis")
+    z_range: list[float] = Field([0.0, 0.0], min_length=2, max_length=2,
+                                 description="3D: extent along the axis [m] (named for the default axis, z)")
 
 
-Shape = Annotated[Union[BoxShape, DiscShape, PolygonShape], Field(discriminator="type")]
+class MeshShape(Strict):
+    """A closed triangle mesh (STL, OBJ or PLY; 3D only), scaled, then rotated, then translated."""
+
+    type: Literal["mesh"]
+    file: str = Field(min_length=1, description="mesh file; a relative path is relative to the case file")
+    scale: float | list[float] = Field(1.0, description="scale factor [-], one or (sx, sy, sz)")
+    rotation_deg: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3,
+                                      description="rotation about the fixed x, then y, then z axis [deg]")
+    translate: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3, description="translation [m]")
+
+    @model_validator(mode="after")
+    def _scale(self):
+        scale = self.scale if isinstance(self.scale, list) else [self.scale]
+        if len(scale) not in (1, 3) or not all(0.0 < v < 1.0e6 for v in scale):
+            raise ValueError(f"shape.scale = {self.scale!r}: expected a positive number or three")
+        return self
+
+
+Shape = Annotated[Union[BoxShape, DiscShape, PolygonShape, MeshShape], Field(discriminator="type")]
 
 
 class BodyConfig(Strict):
@@ -163,6 +187,10 @@ class BodyConfig(Strict):
         0.0, ge=0, le=10.0, description="Coulomb friction coefficient mu between ice and body [-] (contact = coulomb)"
     )
     velocity: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3, description="velocity [m/s]")
+    moment_reference: list[float] | None = Field(
+        None, min_length=3, max_length=3,
+        description="3D: the point at t = 0 that the moment columns <name>_m* are taken about [m] (moving with the "
+        "body); default the centroid of its particles")
     motion: list[list[float]] = Field(
         [], description="velocity history instead of velocity: rows [t, vx, vy, vz] [s, m/s], t increasing"
     )

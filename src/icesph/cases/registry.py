@@ -22,6 +22,7 @@ CASES = {
     "cantilever": "cantilever",
     "three-point-bending": "three_point_bending",
     "floating-beam": "floating_beam",
+    "floating-plate": "floating_plate",
     "sloping-structure": "sloping_structure",
     "sloping-structure-31mpa": "sloping_structure/case_31mpa.toml",
 }

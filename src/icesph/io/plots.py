@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["plot_run", "plot_plastic_strain", "save_figure", "plt"]
+__all__ = ["plot_run", "plot_plastic_strain", "plot_sheet", "save_figure", "plt"]
 
 
 def save_figure(fig, path: str | Path, dpi: int = 120) -> Path:
@@ -77,3 +77,52 @@ def plot_plastic_strain(run_dir: str | Path, softened_strain: float, figsize=(10
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     return save_figure(fig, run_dir / "plastic_strain.png", dpi=150)
+
+
+def plot_sheet(run_dir: str | Path, field: str = "deflection", up: int = 2, softened_strain: float | None = None,
+               bodies: bool = True, name: str | None = None) -> Path | None:
+    """``sheet_<field>.png`` for a 3D sheet: a plan view (the top particle of each column of ice, coloured by
+    ``field``) above a side view (the ice within one spacing of the section through the sheet's centre,
+    across the first horizontal axis), from the last snapshot; bodies in grey. ``field``: ``"deflection"``
+    (the displacement along ``up`` [m]) or ``"plastic_strain"`` (saturating at ``softened_strain``).
+    Returns the path, None without a snapshot."""
+    import h5py
+
+    run_dir = Path(run_dir)
+    snaps = sorted((run_dir / "snapshots").glob("snap_*.h5"))
+    if not snaps:
+        return None
+    with h5py.File(snaps[-1], "r") as f:
+        x, body = f["position"][...], f["body"][...]
+        values = f["displacement"][:, up] if field == "deflection" else f["plastic_strain"][...]
+        time = float(f.attrs["time"])
+    a, b = [k for k in range(3) if k != up]
+    ice = body < 0
+    xi, vi = x[ice], values[ice]
+    if field == "deflection":
+        lim = max(1e-30, float(np.abs(vi).max()))
+        cmap, vmin, vmax, label = "coolwarm", -lim, lim, f"displacement along {'xyz'[up]} [m]"
+    else:
+        top = softened_strain if softened_strain is not None else float(vi.max())
+        cmap, vmin, vmax, label = "inferno_r", 0.0, max(1e-12, min(top, float(vi.max()))), "accumulated plastic strain [-]"
+    order = np.argsort(xi[:, up])  # draw the highest last: the plan view shows each column's top
+    fig, (ax_plan, ax_side) = plt.subplots(2, 1, figsize=(9, 9), gridspec_kw={"height_ratios": [3, 1.2]})
+    if bodies and (~ice).any():
+        ax_plan.scatter(x[~ice, a], x[~ice, b], s=1, c="0.75")
+    sc = ax_plan.scatter(xi[order, a], xi[order, b], s=2, c=vi[order], cmap=cmap, vmin=vmin, vmax=vmax)
+    fig.colorbar(sc, ax=ax_plan, label=label)
+    ax_plan.set_aspect("equal")
+    ax_plan.set_xlabel(f"{'xyz'[a]} [m]")
+    ax_plan.set_ylabel(f"{'xyz'[b]} [m]")
+    ax_plan.set_title(f"plan view, t = {time:.4g} s")
+    centre = 0.5 * (x[ice, b].min() + x[ice, b].max())
+    centre = 0.0 if abs(centre) < 1e-12 else centre
+    spacing = np.median(np.diff(np.unique(np.round(xi[:, b], 9)))) if len(xi) > 1 else 1.0
+    cut = np.abs(x[:, b] - centre) < spacing
+    if bodies:
+        ax_side.scatter(x[cut & ~ice, a], x[cut & ~ice, up], s=2, c="0.6")
+    ax_side.scatter(x[cut & ice, a], x[cut & ice, up], s=3, c=values[cut & ice], cmap=cmap, vmin=vmin, vmax=vmax)
+    ax_side.set_xlabel(f"{'xyz'[a]} [m]")
+    ax_side.set_ylabel(f"{'xyz'[up]} [m]")
+    ax_side.set_title(f"side view: section {'xyz'[b]} = {centre:.3g} m (vertical scale exaggerated)")
+    return save_figure(fig, run_dir / (name or f"sheet_{field}.png"), dpi=130)

@@ -1,4 +1,4 @@
-"""The ``icesph`` command line: ``run``, ``cases``, ``check``, ``sweep``.
+"""The ``icesph`` command line: ``run``, ``cases``, ``check``, ``sweep``, ``hull``.
 
 User errors (bad case files, bad overrides, unusable output folders, unstable runs) print one clear
 message and exit with status 2 (1 for an unstable run), never a traceback.
@@ -7,6 +7,7 @@ message and exit with status 2 (1 for an unstable run), never a traceback.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import tempfile
 from pathlib import Path
@@ -137,6 +138,72 @@ def _cmd_sweep(args) -> int:
     return 1 if counts["unstable"] else 0
 
 
+def _cmd_hull(args) -> int:
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    from .bodies.hull import bow_angles, hull_mesh, hull_parameters, hydrostatics, section_hydrostatics
+    from .config.loader import apply_overrides
+
+    out = Path(args.out) if args.out else None
+    if out is not None and out.suffix.lower() not in (".stl", ".obj", ".ply"):
+        raise OutputError(f"--out {out}: expected a .stl, .obj or .ply file")
+    stations = None
+    if args.stations:
+        try:
+            stations = [float(v) for v in args.stations.split(",")]
+        except ValueError:
+            raise CaseError(f"--stations {args.stations!r}: expected distances aft of the stem [m], e.g. 0,0.2,0.8") from None
+        if any(v < 0 for v in stations):
+            raise CaseError(f"--stations {args.stations!r}: expected distances >= 0 aft of the stem [m]")
+    p = hull_parameters(apply_overrides({}, list(args.set or [])))
+    if stations is not None and max(stations) > p.bow_length:
+        raise CaseError(f"--stations {args.stations!r}: expected distances up to bow_length ({p.bow_length!r} m)")
+    mesh = hull_mesh(p)
+    if out is not None:
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            mesh.export(out)
+        except OSError as e:
+            raise OutputError(f"--out {out}: cannot be written: {e}") from None
+    h = hydrostatics(mesh, p.draft)
+    v_sec, lcb_sec = section_hydrostatics(p)
+    console = Console(width=100)
+    t = Table(title="hull parameters (x forward, y to port, z up; keel z = 0, midship x = 0)")
+    for c in ("key", "value", "unit"):
+        t.add_column(c)
+    for key, value in p.model_dump().items():
+        if key != "type":
+            t.add_row(key, f"{value:.6g}", "deg" if key.endswith("_deg") else ("-" if key == "straight_entrance" else "m"))
+    t.add_row("stern_length (derived)", f"{p.stern_length:.6g}", "m")
+    t.add_row("flare_angle_deg (derived)", f"{p.flare_angle_deg:.4f}", "deg")
+    console.print(t)
+    t = Table(title=f"hydrostatics at the draft z = {p.draft:g} m (mesh: {len(mesh.faces)} triangles)")
+    for c in ("quantity", "mesh", "sections (quadrature)", "unit"):
+        t.add_column(c)
+    t.add_row("displaced volume", f"{h.volume:.6g}", f"{v_sec:.6g}", "m^3")
+    t.add_row("waterplane area", f"{h.waterplane_area:.6g}", "", "m^2")
+    t.add_row("wetted surface", f"{h.wetted_surface:.6g}", "", "m^2")
+    t.add_row("centre of buoyancy x", f"{h.centre_of_buoyancy[0]:.6g}", f"{lcb_sec:.6g}", "m")
+    t.add_row("centre of buoyancy z", f"{h.centre_of_buoyancy[2]:.6g}", "", "m")
+    t.add_row("waterline length", f"{h.waterline_length:.6g}", "", "m")
+    t.add_row("block coefficient", f"{h.block_coefficient:.4f}", "", "-")
+    console.print(t)
+    t = Table(title="angles on the mesh along the port bow waterline (psi: the normal from vertical)")
+    for c in ("station aft of stem [m]", "x [m]", "y [m]", "alpha [deg]", "phi [deg]", "psi [deg]",
+              "atan(tan phi/sin alpha) [deg]"):
+        t.add_column(escape(c), justify="right")
+    for a in bow_angles(mesh, stations, draft=p.draft):
+        formula = math.degrees(math.atan2(math.tan(math.radians(a.phi_deg)), math.sin(math.radians(a.alpha_deg))))
+        t.add_row(f"{a.station:.4f}", f"{a.x:.4f}", f"{a.half_breadth:.4f}", f"{a.alpha_deg:.2f}", f"{a.phi_deg:.2f}",
+                  f"{a.psi_deg:.2f}", f"{formula:.2f}")
+    console.print(t)
+    if out is not None:
+        console.print(f"wrote {out}")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="icesph", description="SPH for sea ice failure and ice loads.")
     p.add_argument("--version", action="version", version=f"icesph {__version__}")
@@ -173,12 +240,20 @@ def _parser() -> argparse.ArgumentParser:
                     help="a key and its values (TOML syntax); several --vary make a grid")
     sw.add_argument("--shard", metavar="I/N", help="run only the points with index I modulo N (a job array)")
     sw.add_argument("--collect", metavar="DIR", help="write DIR/sweep.csv: each point's values, status and check")
+    hl = sub.add_parser("hull", help="the parametric icebreaker hull: write its mesh, print its hydrostatics and "
+                                     "the angles it has along the bow waterline")
+    hl.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="a hull key, e.g. --set stem_angle_deg=22 (repeatable; keys in docs/hull.md)")
+    hl.add_argument("--out", help="the mesh file to write: .stl (ParaView opens it), .obj or .ply")
+    hl.add_argument("--stations", metavar="S1,S2,...",
+                    help="distances aft of the waterline stem [m] at which to measure the angles")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    handler = {"run": _cmd_run, "cases": _cmd_cases, "check": _cmd_check, "sweep": _cmd_sweep}[args.command]
+    handler = {"run": _cmd_run, "cases": _cmd_cases, "check": _cmd_check, "sweep": _cmd_sweep,
+               "hull": _cmd_hull}[args.command]
     try:
         return handler(args)
     except (CaseError, OutputError) as e:

@@ -199,6 +199,15 @@ def _cmd_hull(args) -> int:
         t.add_row(f"{a.station:.4f}", f"{a.x:.4f}", f"{a.half_breadth:.4f}", f"{a.alpha_deg:.2f}", f"{a.phi_deg:.2f}",
                   f"{a.psi_deg:.2f}", f"{formula:.2f}")
     console.print(t)
+    if args.plot:
+        from .bodies.hull import plot_lines
+
+        try:
+            Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+            plot_lines(mesh, p.draft, args.plot)
+        except OSError as e:
+            raise OutputError(f"--plot {args.plot}: cannot be written: {e}") from None
+        console.print(f"wrote {args.plot}")
     if out is not None:
         console.print(f"wrote {out}")
     return 0
@@ -245,6 +254,7 @@ def _parser() -> argparse.ArgumentParser:
     hl.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="a hull key, e.g. --set stem_angle_deg=22 (repeatable; keys in docs/hull.md)")
     hl.add_argument("--out", help="the mesh file to write: .stl (ParaView opens it), .obj or .ply")
+    hl.add_argument("--plot", metavar="PNG", help="also draw the hull's lines (profile, plan, body plan) to PNG")
     hl.add_argument("--stations", metavar="S1,S2,...",
                     help="distances aft of the waterline stem [m] at which to measure the angles")
     return p

@@ -52,7 +52,7 @@ from pydantic import Field, ValidationError, model_validator
 from ..config.base import Strict
 
 __all__ = ["HullParameters", "Hydrostatics", "BowAngles", "hull_parameters", "hull_mesh", "half_breadth",
-           "section_area", "section_hydrostatics", "hydrostatics", "bow_angles"]
+           "section_area", "section_hydrostatics", "hydrostatics", "bow_angles", "plot_lines"]
 
 
 class HullParameters(Strict):
@@ -428,3 +428,59 @@ def bow_angles(hull, stations=None, draft: float | None = None) -> list[BowAngle
             phi_deg=math.degrees(math.atan2(abs(n[0]), abs(n[2]))),
             psi_deg=math.degrees(math.acos(min(1.0, abs(n[2]) / np.linalg.norm(n))))))
     return out
+
+
+def plot_lines(mesh, draft: float, path) -> None:
+    """Write the hull's lines as cut from ``mesh`` to the picture ``path``: the profile (the cut at the
+    centreline), the plan (waterlines at quarters of the draft, the design waterline and the deck) and the
+    body plan (sections; the forebody's to the right of the centreline, the afterbody's to the left)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    from trimesh.intersections import mesh_plane
+
+    lo, hi = mesh.bounds
+    tiny = 1e-7 * (hi[0] - lo[0])
+
+    def cut(normal, origin, axes):
+        segs = mesh_plane(mesh, normal, origin)
+        return segs[:, :, axes] if len(segs) else np.zeros((0, 2, 2))
+
+    fig = plt.figure(figsize=(12, 4.6), constrained_layout=True)
+    grid = fig.add_gridspec(2, 3, width_ratios=[1.6, 1.6, 1.0])
+    prof, plan, body = fig.add_subplot(grid[0, :2]), fig.add_subplot(grid[1, :2]), fig.add_subplot(grid[:, 2])
+    prof.add_collection(LineCollection(cut([0, 1, 0], [0, tiny, 0], [0, 2]), colors="k", lw=1.0))
+    prof.axhline(draft, color="tab:blue", lw=0.8, ls="--")
+    prof.set_title("profile (centreline)")
+    prof.set_xlabel("x [m]")
+    prof.set_ylabel("z [m]")
+    levels = [0.25 * draft, 0.5 * draft, 0.75 * draft, draft, hi[2] - tiny]
+    for z, colour in zip(levels, ["0.6", "0.45", "0.3", "tab:blue", "k"]):
+        plan.add_collection(LineCollection(cut([0, 0, 1], [0, 0, z], [0, 1]), colors=colour, lw=1.0))
+    plan.set_title("plan: waterlines at T/4, T/2, 3T/4, T (blue) and the deck")
+    plan.set_xlabel("x [m]")
+    plan.set_ylabel("y [m]")
+    xs = np.linspace(lo[0], hi[0], 23)[1:-1]
+    for x in xs:
+        flip = np.array([1.0 if x >= 0 else -1.0, 1.0])
+        segs = cut([1, 0, 0], [x, 0, 0], [1, 2]) * flip  # the half to draw, on y >= 0
+        segs = segs[segs[:, :, 0].max(axis=1) > 0]
+        a, b = segs[:, 0], segs[:, 1]
+        with np.errstate(divide="ignore", invalid="ignore"):  # clip at the centreline (strips span the beam)
+            w = np.clip(a[:, 0] / (a[:, 0] - b[:, 0]), 0.0, 1.0)
+        mid = a + w[:, None] * (b - a)
+        a = np.where((a[:, 0] < 0)[:, None], mid, a)
+        b = np.where((b[:, 0] < 0)[:, None], mid, b)
+        segs = np.stack([a, b], axis=1) * flip
+        body.add_collection(LineCollection(segs, colors="tab:red" if x >= 0 else "tab:green", lw=0.8))
+    body.axhline(draft, color="tab:blue", lw=0.8, ls="--")
+    body.set_title("body plan (fore right, aft left)")
+    body.set_xlabel("y [m]")
+    body.set_ylabel("z [m]")
+    for ax in (prof, plan, body):
+        ax.autoscale()
+        ax.set_aspect("equal")
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

@@ -6,8 +6,6 @@ mesh); the bow angles against the inputs and Lindqvist's tan psi = tan phi / sin
 """
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -150,16 +148,24 @@ def test_bad_inputs_are_one_line_errors(overrides, message):
     assert text.startswith("hull: " + message), text
 
 
-def test_cli_writes_a_mesh_and_prints_the_table(tmp_path):
+def test_cli_writes_a_mesh_and_prints_the_table(tmp_path, capsys):
     import trimesh
 
+    from icesph.cli import main
+
     out = tmp_path / "hull.stl"
-    r = subprocess.run([sys.executable, "-m", "icesph.cli", "hull", "--set", "stem_angle_deg=30", "--out", str(out)],
-                       capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
+    assert main(["hull", "--set", "stem_angle_deg=22", "--out", str(out)]) == 0
+    stdout = capsys.readouterr().out
     mesh = trimesh.load(out)
     assert mesh.is_watertight and mesh.volume > 0
-    assert "displaced volume" in r.stdout and "30.00" in r.stdout
-    bad = subprocess.run([sys.executable, "-m", "icesph.cli", "hull", "--set", "bow_length=9", "--out", str(out)],
-                         capture_output=True, text=True, timeout=120)
-    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "bow_length = 9" in bad.stderr
+    p = HullParameters(stem_angle_deg=22.0)
+    assert mesh.volume == pytest.approx(hull_mesh(p).volume, rel=1e-6)  # STL keeps float32 vertices
+    # the angles table's stem row: station 0, then x, y, alpha, phi, psi, the formula's psi
+    row = next(line for line in stdout.splitlines() if line.startswith("│") and line.split("│")[1].strip() == "0.0000")
+    cells = [c.strip() for c in row.split("│")[1:-1]]
+    assert cells[3:6] == ["30.00", "22.00", f"{p.flare_angle_deg:.2f}"]
+    assert "displaced volume" in stdout
+    assert main(["hull", "--set", "bow_length=9", "--out", str(tmp_path / "bad.stl")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("error: hull: bow_length = 9.0: expected less than")
+    assert not (tmp_path / "bad.stl").exists()  # refused before any work

@@ -32,9 +32,10 @@ def shape_from_config(s, key: str = "shape", dim: int = 3):
                              label=f"{key}.file = {s.file!r}")
         except ValueError as e:
             raise CaseError(str(e)) from None
-    from .hull import hull_shape
+    from .hull import HullParameters, hull_mesh
 
-    return hull_shape(s, key)
+    params = HullParameters.model_validate({k: v for k, v in s.model_dump().items() if k != "translate"})
+    return TriangleMesh.from_trimesh(hull_mesh(params), label=f"{key} (hull)", translate=s.translate)
 
 
 def add_bodies(builder, bodies) -> None:

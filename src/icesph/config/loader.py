@@ -94,7 +94,12 @@ def _format_error(err: dict) -> str:
         return f"{key}.{tag} = {ctx.get('tag')!r}: expected one of {ctx.get('expected_tags')}"
     if kind == "value_error":
         msg = msg.removeprefix("Value error, ")
-        return msg if "=" in msg else f"{key}: {msg}"
+        if "=" not in msg:
+            return f"{key}: {msg}"
+        first = msg.split(" = ", 1)[0]
+        if loc and " " not in first and "." not in first:  # a table's own key, named without its table
+            return f"{key}.{msg}"
+        return msg
     if isinstance(value, float) and not math.isfinite(value):
         return f"{key} = {value!r}: expected a finite number"
     return f"{key} = {value!r}: {msg[0].lower() + msg[1:]}"

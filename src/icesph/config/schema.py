@@ -170,7 +170,23 @@ class MeshShape(Strict):
         return self
 
 
-Shape = Annotated[Union[BoxShape, DiscShape, PolygonShape, MeshShape], Field(discriminator="type")]
+def _hull_shape_model():
+    from ..bodies.hull import HullParameters
+
+    class HullShape(HullParameters):
+        """The parametric icebreaker hull (:mod:`icesph.bodies.hull`; 3D only): its keys, then moved by
+        ``translate`` (x along the course, z up; the hull's own origin is midship on the centreline at
+        the keel)."""
+
+        translate: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3,
+                                       description="where the hull's origin (midship, centreline, keel) goes [m]")
+
+    return HullShape
+
+
+HullShape = _hull_shape_model()
+
+Shape = Annotated[Union[BoxShape, DiscShape, PolygonShape, MeshShape, HullShape], Field(discriminator="type")]
 
 
 class BodyConfig(Strict):

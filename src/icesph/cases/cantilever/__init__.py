@@ -37,24 +37,42 @@ class Setup(Strict):
     clamp_layers: int = Field(4, ge=3, le=16, description="particle layers of the clamped root [-]")
     tip_load: float = Field(description="tip load P, positive upward [N] (per metre in 2D)")
     load_duration: float = Field(ge=0, description="the load acts for 0 <= t <= load_duration [s]")
+    width: float = Field(0.0, ge=0, le=1.0e4, description="3D: width b of the strip along z, free sides [m] (2D: 0)")
 
 
 QUICK = ["numerics.spacing=0.04", "time.end_time=0.75", "time.snapshot_interval=0.25"]
 
+#: the 3D strip (tests): the quick beam five particles wide, free sides, plane stress
+STRIP = ["case.dimension=3", "setup.width=0.2", "setup.tip_load=200.0"]
+
 
 def _beam(cfg):
+    """The Timoshenko beam of the case, per metre of width: plane strain in 2D, plane stress for the 3D
+    strip (free sides), the strip's tip load spread over its width."""
     s, m = cfg.setup, cfg.material
+    strip = cfg.case.dimension == 3
     return dict(
         length=s.length, thickness=s.thickness, density=m.density, youngs_modulus=m.youngs_modulus,
-        poisson_ratio=m.poisson_ratio, load=s.tip_load, duration=s.load_duration,
+        poisson_ratio=m.poisson_ratio, load=s.tip_load / s.width if strip else s.tip_load,
+        duration=s.load_duration, plane_stress=strip,
     )
 
 
 def build(cfg, builder) -> CaseBuild:
     s, dx = cfg.setup, cfg.numerics.spacing
-    beam = lattice_box([0.0, -0.5 * s.thickness, 0.0], [s.length, 0.5 * s.thickness, 0.0], dx, 2)
+    dim = cfg.case.dimension
+    if (dim == 3) != (s.width > 0):
+        from ...errors import CaseError
+
+        raise CaseError(f"setup.width = {s.width!r}: expected a width > 0 for case.dimension = 3 (the strip along z) "
+                        f"and none in 2D, with case.dimension = {dim}")
+    if dim == 3 and int(round(s.width / dx)) < 2:
+        from ...errors import CaseError
+
+        raise CaseError(f"setup.width = {s.width!r}: expected at least 2 spacings of {dx:g} m")
+    beam = lattice_box([0.0, -0.5 * s.thickness, 0.0], [s.length, 0.5 * s.thickness, s.width], dx, dim)
     builder.add_solid(beam)
-    root = lattice_box([-s.clamp_layers * dx, -0.5 * s.thickness, 0.0], [0.0, 0.5 * s.thickness, 0.0], dx, 2)
+    root = lattice_box([-s.clamp_layers * dx, -0.5 * s.thickness, 0.0], [0.0, 0.5 * s.thickness, s.width], dx, dim)
     builder.add_body(Body(name="clamp", kind="clamp"), root)
     tip_column = beam[:, 0] > s.length - dx
     builder.add_load(tip_column, (0.0, s.tip_load, 0.0), (0.0, s.load_duration))
@@ -63,9 +81,10 @@ def build(cfg, builder) -> CaseBuild:
     def reference(t):
         return {"tip_y": timoshenko_tip_deflection(np.asarray(t), **params)}
 
+    z_mid = 0.5 * int(round(s.width / dx)) * dx if dim == 3 else 0.0
     return CaseBuild(
-        probes=[Probe("tip_y", (s.length, 0.0, 0.0), 1)], reference=reference,
-        reference_label="Timoshenko modal superposition",
+        probes=[Probe("tip_y", (s.length, 0.0, z_mid), 1)], reference=reference,
+        reference_label="Timoshenko modal superposition" + (" (plane stress)" if dim == 3 else ""),
     )
 
 
@@ -73,7 +92,7 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
     """L2 error of ``tip_y`` over the first two periods against the Timoshenko modal solution, within 3%."""
     params = _beam(cfg)
     t_end = 2.0 * timoshenko_first_period(
-        **{k: params[k] for k in ("length", "thickness", "density", "youngs_modulus", "poisson_ratio")})
+        **{k: params[k] for k in ("length", "thickness", "density", "youngs_modulus", "poisson_ratio", "plane_stress")})
     t, y = series["time"], series["tip_y"]
     window = t <= t_end + 1e-12
     if t[-1] < t_end * 0.999:

@@ -41,8 +41,14 @@ def beta_l(count: int) -> np.ndarray:
     return np.array(roots)
 
 
-def _omega(length, thickness, density, youngs_modulus, poisson_ratio, modes):
-    e_ps = youngs_modulus / (1.0 - poisson_ratio**2)
+def bending_modulus(youngs_modulus, poisson_ratio, plane_stress=False) -> float:
+    """The modulus of a beam in bending: E' = E / (1 - nu^2) in plane strain (2D), E in plane stress (a
+    narrow 3D strip with free sides)."""
+    return youngs_modulus if plane_stress else youngs_modulus / (1.0 - poisson_ratio**2)
+
+
+def _omega(length, thickness, density, youngs_modulus, poisson_ratio, modes, plane_stress=False):
+    e_ps = bending_modulus(youngs_modulus, poisson_ratio, plane_stress)
     inertia = thickness**3 / 12.0
     mu = density * thickness
     beta = beta_l(modes) / length
@@ -54,9 +60,9 @@ def first_period(length, thickness, density, youngs_modulus, poisson_ratio) -> f
     return 2.0 * math.pi / float(omega[0])
 
 
-def static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load) -> float:
+def static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, plane_stress=False) -> float:
     """P L^3 / (3 E' I)."""
-    return load * length**3 / (3.0 * youngs_modulus / (1.0 - poisson_ratio**2) * thickness**3 / 12.0)
+    return load * length**3 / (3.0 * bending_modulus(youngs_modulus, poisson_ratio, plane_stress) * thickness**3 / 12.0)
 
 
 def tip_deflection(t, *, length, thickness, density, youngs_modulus, poisson_ratio, load, duration, modes=40):
@@ -94,8 +100,8 @@ def _expm(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def _timoshenko_constants(thickness, density, youngs_modulus, poisson_ratio, shear_factor):
-    e_ps = youngs_modulus / (1.0 - poisson_ratio**2)
+def _timoshenko_constants(thickness, density, youngs_modulus, poisson_ratio, shear_factor, plane_stress=False):
+    e_ps = bending_modulus(youngs_modulus, poisson_ratio, plane_stress)
     g = youngs_modulus / (2.0 * (1.0 + poisson_ratio))
     inertia = thickness**3 / 12.0
     return dict(ei=e_ps * inertia, kga=shear_factor * g * thickness, mu=density * thickness,
@@ -118,12 +124,13 @@ def _free_end_determinant(omega: float, length: float, c: dict) -> float:
 
 
 def timoshenko_modes(*, length, thickness, density, youngs_modulus, poisson_ratio, modes=8, shear_factor=5.0 / 6.0,
-                     points=2001):
-    """The first ``modes`` clamped-free Timoshenko modes (plane strain: E' = E / (1 - nu^2), shear factor
-    kappa, rotary inertia included). Returns (omega [rad/s], tip value phi_n(L), modal mass m_n [kg/m])."""
-    c = _timoshenko_constants(thickness, density, youngs_modulus, poisson_ratio, shear_factor)
+                     points=2001, plane_stress=False):
+    """The first ``modes`` clamped-free Timoshenko modes (plane strain: E' = E / (1 - nu^2); ``plane_stress``:
+    E; shear factor kappa, rotary inertia included). Returns (omega [rad/s], tip value phi_n(L), modal mass
+    m_n [kg/m])."""
+    c = _timoshenko_constants(thickness, density, youngs_modulus, poisson_ratio, shear_factor, plane_stress)
     # bracket the roots on a grid fine against the Euler-Bernoulli spacing, then bisect
-    eb, _ = _omega(length, thickness, density, youngs_modulus, poisson_ratio, modes + 1)
+    eb, _ = _omega(length, thickness, density, youngs_modulus, poisson_ratio, modes + 1, plane_stress)
     grid = np.linspace(0.2 * eb[0], 1.02 * eb[-1], 40 * (modes + 1))
     vals = [_free_end_determinant(w, length, c) for w in grid]
     roots = []
@@ -162,15 +169,16 @@ def timoshenko_modes(*, length, thickness, density, youngs_modulus, poisson_rati
     return np.array(omegas), np.array(tips), np.array(masses)
 
 
-def timoshenko_static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, shear_factor=5.0 / 6.0):
+def timoshenko_static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, shear_factor=5.0 / 6.0,
+                                     plane_stress=False):
     """P L^3 / (3 E' I) + P L / (kappa G H): bending plus shear."""
     g = youngs_modulus / (2.0 * (1.0 + poisson_ratio))
-    return (static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load)
+    return (static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, plane_stress)
             + load * length / (shear_factor * g * thickness))
 
 
 def timoshenko_tip_deflection(t, *, length, thickness, density, youngs_modulus, poisson_ratio, load, duration,
-                              modes=8, shear_factor=5.0 / 6.0):
+                              modes=8, shear_factor=5.0 / 6.0, plane_stress=False):
     """Tip deflection w(L, t) [m] of the Timoshenko cantilever under a tip force P for 0 <= t <= duration.
 
     Mode-acceleration form: the exact static deflection minus the modal oscillations, so the modes left
@@ -178,15 +186,18 @@ def timoshenko_tip_deflection(t, *, length, thickness, density, youngs_modulus, 
     t = np.asarray(t, dtype=float)[..., None]
     omega, tip, mass = timoshenko_modes(length=length, thickness=thickness, density=density,
                                         youngs_modulus=youngs_modulus, poisson_ratio=poisson_ratio, modes=modes,
-                                        shear_factor=shear_factor)
+                                        shear_factor=shear_factor, plane_stress=plane_stress)
     amp = load * tip * tip / (mass * omega**2)
-    static = timoshenko_static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, shear_factor)
+    static = timoshenko_static_tip_deflection(length, thickness, youngs_modulus, poisson_ratio, load, shear_factor,
+                                              plane_stress)
     loaded = static - np.sum(amp * np.cos(omega * t), axis=-1)
     after = np.sum(amp * (np.cos(omega * (t - duration)) - np.cos(omega * t)), axis=-1)
     return np.where(t[..., 0] <= duration, loaded, after)
 
 
-def timoshenko_first_period(length, thickness, density, youngs_modulus, poisson_ratio, shear_factor=5.0 / 6.0) -> float:
+def timoshenko_first_period(length, thickness, density, youngs_modulus, poisson_ratio, shear_factor=5.0 / 6.0,
+                            plane_stress=False) -> float:
     omega, _, _ = timoshenko_modes(length=length, thickness=thickness, density=density, youngs_modulus=youngs_modulus,
-                                   poisson_ratio=poisson_ratio, modes=1, shear_factor=shear_factor, points=3)
+                                   poisson_ratio=poisson_ratio, modes=1, shear_factor=shear_factor, points=3,
+                                   plane_stress=plane_stress)
     return 2.0 * math.pi / float(omega[0])

@@ -65,6 +65,11 @@ def mode_velocity(cfg, x: np.ndarray, c0: float) -> np.ndarray:
 
 def build(cfg, builder) -> CaseBuild:
     s, dx = cfg.setup, cfg.numerics.spacing
+    if cfg.case.dimension != 2:
+        from ...errors import CaseError
+
+        raise CaseError(f"case.dimension = {cfg.case.dimension!r}: the oscillating-plate case is 2D (plane strain, "
+                        f"Gray et al.); the 3D strip is the cantilever with setup.width")
     plate = lattice_box([0.0, -0.5 * s.thickness, 0.0], [s.length, 0.5 * s.thickness, 0.0], dx, 2)
     c0 = builder.material.bulk_sound_speed
     velocity = np.zeros_like(plate)

@@ -60,6 +60,11 @@ class Setup(Strict):
     bearing_layers: int = Field(3, ge=2, le=16, description="particle layers of each bearing [-]")
     load_speed: float = Field(gt=0, description="downward speed of the upper bearing [m/s]")
     ramp_time: float = Field(0.0, ge=0, description="the speed ramps up linearly over this time [s]")
+    width: float = Field(0.0, ge=0, le=1.0e4, description="3D: beam width b along z, free sides [m] (2D: 0, b = 1 m)")
+    bearing_shape: Literal["disc", "mesh"] = Field(
+        "disc", description="3D: the bearings as built-in cylinders (rings of particles) or as triangle meshes of "
+        "cylinders filled by signed distance (icesph.bodies.mesh)")
+    bearing_mesh_sections: int = Field(128, ge=8, le=4096, description="sides of each meshed bearing [-]")
 
 
 def _geometry(cfg):
@@ -70,42 +75,80 @@ def _geometry(cfg):
     return length, thickness, 0.5 * length
 
 
+def beam_width(cfg) -> float:
+    """b [m]: the 3D beam's width along z (whole particles), 1 m in 2D (per metre)."""
+    if cfg.case.dimension == 2:
+        return 1.0
+    return max(1, int(round(cfg.setup.width / cfg.numerics.spacing))) * cfg.numerics.spacing
+
+
+def load_per_width(series, cfg) -> np.ndarray:
+    """The ice force on the upper bearing per metre of width, F / b [N/m] (upward positive)."""
+    return series["load_fy"] / beam_width(cfg)
+
+
 def compliance(cfg) -> float:
-    """Timoshenko midspan deflection per unit load, delta / F [m/N] (per metre of width)."""
+    """Timoshenko midspan deflection per unit load, delta / F [m/N] (per metre of width; plane strain in 2D,
+    plane stress for the 3D beam with free sides)."""
     m = material_from_config(cfg.material)
     _, h, _ = _geometry(cfg)
     span = cfg.setup.span
-    e_ps = m.youngs_modulus / (1.0 - m.poisson_ratio**2)
+    e_ps = m.youngs_modulus if cfg.case.dimension == 3 else m.youngs_modulus / (1.0 - m.poisson_ratio**2)
     inertia, area = h**3 / 12.0, h
     return span**3 / (48.0 * e_ps * inertia) + span / (4.0 * (5.0 / 6.0) * m.shear_modulus * area)
 
 
-def build(cfg, builder) -> CaseBuild:
+def _bearing(cfg, x: float, y: float):
+    """A bearing's shape about (x, y): a disc (2D), a cylinder along z over the beam's width and three
+    spacings beyond each side (3D), or that cylinder as a triangle mesh."""
     s, dx = cfg.setup, cfg.numerics.spacing
-    if s.span + 2 * dx > s.length:
-        from ...errors import CaseError
+    if cfg.case.dimension == 2:
+        return Disc((x, y, 0.0), s.bearing_radius)
+    b = beam_width(cfg)
+    if s.bearing_shape == "disc":
+        return Disc((x, y, 0.0), s.bearing_radius, (-3 * dx, b + 3 * dx))
+    import trimesh
 
+    from ...bodies import TriangleMesh
+
+    cylinder = trimesh.creation.cylinder(radius=s.bearing_radius, height=b + 6 * dx, sections=s.bearing_mesh_sections)
+    return TriangleMesh.from_trimesh(cylinder, label="bearing", translate=(x, y, 0.5 * b))
+
+
+def build(cfg, builder) -> CaseBuild:
+    from ...errors import CaseError
+
+    s, dx = cfg.setup, cfg.numerics.spacing
+    dim = cfg.case.dimension
+    if s.span + 2 * dx > s.length:
         raise CaseError(f"setup.span = {s.span!r}: expected less than setup.length ({s.length!r}) minus 2 spacings")
+    if (dim == 3) != (s.width > 0):
+        raise CaseError(f"setup.width = {s.width!r}: expected a width > 0 for case.dimension = 3 (the beam along z) "
+                        f"and none in 2D, with case.dimension = {dim}")
+    if dim == 2 and s.bearing_shape != "disc":
+        raise CaseError(f"setup.bearing_shape = {s.bearing_shape!r}: meshed bearings need case.dimension = 3")
     length, h, xc = _geometry(cfg)
-    builder.add_solid(lattice_box([0.0, 0.0, 0.0], [length, h, 0.0], dx, 2))
+    b = beam_width(cfg) if dim == 3 else 0.0
+    builder.add_solid(lattice_box([0.0, 0.0, 0.0], [length, h, b], dx, dim))
     r = s.bearing_radius
     for name, x in (("support_left", xc - 0.5 * s.span), ("support_right", xc + 0.5 * s.span)):
-        disc = Disc((x, -r, 0.0), r)
-        pts = shape_particles(disc, dx, 2, s.bearing_layers)
+        shape = _bearing(cfg, x, -r)
+        pts = shape_particles(shape, dx, dim, s.bearing_layers)
         pts = pts[pts[:, 1] < 0.0]
-        builder.add_body(Body(name=name), pts, shape_normals(disc, pts, dx, 2))
+        builder.add_body(Body(name=name), pts, shape_normals(shape, pts, dx, dim))
     if s.ramp_time > 0:
         motion = ((0.0, 0.0, 0.0, 0.0), (s.ramp_time, 0.0, -s.load_speed, 0.0))
     else:
         motion = ((0.0, 0.0, -s.load_speed, 0.0),)
-    disc = Disc((xc, h + r, 0.0), r)
-    pts = shape_particles(disc, dx, 2, s.bearing_layers)
+    shape = _bearing(cfg, xc, h + r)
+    pts = shape_particles(shape, dx, dim, s.bearing_layers)
     pts = pts[pts[:, 1] > h]
-    builder.add_body(Body(name="load", motion=motion), pts, shape_normals(disc, pts, dx, 2))
+    builder.add_body(Body(name="load", motion=motion), pts, shape_normals(shape, pts, dx, dim))
+    zc = 0.5 * b
     probes = [
-        Probe("mid_uy", (xc, 0.5 * h, 0.0), 1),
-        Probe("left_uy", (xc - 0.5 * s.span, 0.5 * h, 0.0), 1),
-        Probe("right_uy", (xc + 0.5 * s.span, 0.5 * h, 0.0), 1),
+        Probe("mid_uy", (xc, 0.5 * h, zc), 1),
+        Probe("left_uy", (xc - 0.5 * s.span, 0.5 * h, zc), 1),
+        Probe("right_uy", (xc + 0.5 * s.span, 0.5 * h, zc), 1),
     ]
     return CaseBuild(probes=probes)
 
@@ -114,7 +157,7 @@ def build(cfg, builder) -> CaseBuild:
 def flexural_stress(series, cfg) -> np.ndarray:
     """sigma_f = 3 F S / (2 b H^2) [Pa], F the ice force on the upper bearing (upward positive)."""
     _, h, _ = _geometry(cfg)
-    return 3.0 * series["load_fy"] * cfg.setup.span / (2.0 * h * h)
+    return 3.0 * load_per_width(series, cfg) * cfg.setup.span / (2.0 * h * h)
 
 
 def deflection(series) -> np.ndarray:
@@ -125,7 +168,7 @@ def deflection(series) -> np.ndarray:
 def initial_stiffness(series, cfg) -> tuple[float, float]:
     """Slope dF/d(delta) [N/m per m] fitted between 20% and 80% of the peak load (past the start transient
     of the ramp, before the first plastic strain at about 94% of the peak), and the peak load [N/m]."""
-    f = series["load_fy"]
+    f = load_per_width(series, cfg)
     d = deflection(series)
     k_peak = int(np.argmax(f))
     peak = float(f[k_peak])
@@ -150,31 +193,21 @@ def _last_snapshot(run_dir: Path):
 
 def pieces(snap, cfg, softened_strain: float) -> int:
     """Count the pieces of the beam in a snapshot: the connected sets of intact particles (plastic strain
-    below the fully softened value), linked when lattice neighbours; sets under 5% of the beam don't count."""
-    dx = cfg.numerics.spacing
+    below the fully softened value), linked when lattice neighbours (faces, in 2D or 3D); sets under 5% of
+    the beam don't count."""
+    from scipy import ndimage
+
+    dx, dim = cfg.numerics.spacing, cfg.case.dimension
     ice = snap["body"] < 0
     x0 = (snap["position"] - snap["displacement"])[ice]
     intact = snap["plastic_strain"][ice] < softened_strain
-    ij = np.rint(x0[:, :2] / dx - 0.5).astype(int)
-    index = {tuple(k): n for n, k in enumerate(ij)}
-    label = -np.ones(len(ij), dtype=int)
-    sizes = []
-    for start in range(len(ij)):
-        if not intact[start] or label[start] >= 0:
-            continue
-        label[start] = len(sizes)
-        stack, size = [start], 0
-        while stack:
-            n = stack.pop()
-            size += 1
-            i, j = ij[n]
-            for nb in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
-                m = index.get(nb)
-                if m is not None and intact[m] and label[m] < 0:
-                    label[m] = label[start]
-                    stack.append(m)
-        sizes.append(size)
-    return sum(1 for s in sizes if s >= 0.05 * len(ij))
+    ijk = np.rint(x0[:, :dim] / dx - 0.5).astype(int)
+    ijk -= ijk.min(axis=0)
+    grid = np.zeros(tuple(ijk.max(axis=0) + 1), dtype=bool)
+    grid[tuple(ijk.T)] = intact
+    labels, count = ndimage.label(grid)
+    sizes = np.bincount(labels[tuple(ijk.T)][intact], minlength=count + 1)[1:]
+    return int(np.sum(sizes >= 0.05 * len(ijk)))
 
 
 def crack_start(series, cfg, softened_strain: float):
@@ -228,6 +261,11 @@ def details(run_dir, series, cfg) -> list[str]:
     sig = flexural_stress(series, cfg)
     d = deflection(series)
     k = int(np.argmax(series["load_fy"]))
+    if cfg.case.dimension == 3:
+        lines_3d = [f"3D beam {beam_width(cfg):.4g} m wide, free sides: beam theory in plane stress; "
+                    f"bearings: {cfg.setup.bearing_shape}"]
+    else:
+        lines_3d = []
     stiffness, _ = initial_stiffness(series, cfg)
     st = mat.plane_strain_tensile_strength()
     lines = [
@@ -248,7 +286,7 @@ def details(run_dir, series, cfg) -> list[str]:
         lines.append(f"horizontal / vertical force on the left support at the peak: "
                      f"{abs(series['support_left_fx'][k] / fy):.3g}")
     lines.append(f"initial slope / Timoshenko: {stiffness * compliance(cfg):.5g}")
-    return lines
+    return lines_3d + lines
 
 
 def crack_position(snap, softened_strain: float) -> float:

@@ -72,7 +72,7 @@ def test_cli_prints_one_line_without_traceback(tmp_path):
     )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
-    lines = [line for line in proc.stderr.splitlines() if line.strip() and "CUDA" not in line]
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and "material.density = -1" in lines[0], proc.stderr
     assert not (tmp_path / "o").exists()  # stopped before any work
 

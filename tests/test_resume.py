@@ -79,10 +79,79 @@ def test_killed_and_resumed_run_is_identical(reference, tmp_path, sig, at_rows):
     assert not list((out / "snapshots").glob(".*")), "temporary leftovers"
 
 
-def test_resume_needs_a_checkpoint(tmp_path):
+def test_run_killed_before_its_first_checkpoint_starts_again(tmp_path):
+    # Killed with SIGKILL three seconds in, once it has started writing but before its first checkpoint
+    # (that comes after a minute of wall time), a run is started again by --resume from the beginning, in
+    # one line, and ends with the time series and snapshots of an uninterrupted run, bit for bit on the CPU.
+    # The run takes several seconds of stepping (one thread) so that the kill finds it running; the
+    # uninterrupted run goes on beside it.
+    args = ["run", "cantilever", "--quick", "--end-time", "1.5"]
+    env = {**os.environ, "ICESPH_THREADS": "1"}
+    ref, out = tmp_path / "ref", tmp_path / "run"
+    launched = time.monotonic()
+    q = _icesph(*args, "--out", str(ref), env=env)
+    p = _icesph(*args, "--out", str(out), env=env)
+    while (_rows(out) < 3 or time.monotonic() - launched < 3.0) and p.poll() is None:
+        time.sleep(0.005)
+    assert p.poll() is None, "the run ended before it could be killed"
+    assert (out / "case.toml").is_file() and not (out / "checkpoint.npz").exists()
+    p.kill()
+    p.communicate(timeout=60)
+    assert p.returncode == -signal.SIGKILL and not (out / "checkpoint.npz").exists()
+    _, err = q.communicate(timeout=300)
+    assert q.returncode == 0, err
+    r = _icesph("run", "--resume", str(out), env=env)
+    stdout, err = r.communicate(timeout=300)
+    assert r.returncode == 0, err
+    said = [line for line in stdout.splitlines() if "holds no checkpoint.npz" in line]
+    assert said == [f"{out} holds no checkpoint.npz (the run stopped before its first): starting it again "
+                    f"from the beginning"], stdout
+    assert (out / "timeseries.csv").read_text() == (ref / "timeseries.csv").read_text()
+    a, b = _snapshots(ref), _snapshots(out)
+    assert list(a) == list(b)
+    for name in a:
+        for key in a[name]:
+            assert np.array_equal(a[name][key], b[name][key]), (name, key)
+
+
+def test_resume_needs_a_run(tmp_path):
     cfg = load_case("cantilever", ["time.end_time=0.0"])
-    with pytest.raises(OutputError, match="no checkpoint.npz"):
+    with pytest.raises(OutputError, match="holds no checkpoint.npz and no case.toml"):
         run_case(cfg, tmp_path / "empty", resume=True, plots=False, log=lambda *a: None)
+
+
+def test_first_checkpoint_comes_after_a_minute_at_most(tmp_path, monkeypatch):
+    # With checkpoint_wall_seconds = 600 s, the first checkpoint comes after a minute of wall time, the next
+    # ones 600 s apart. The run's clock is made to advance 10 s at each row of the time series: row k (the
+    # first, at step 0, is k = 0) is written at 10 (k + 1) s, so the first checkpoint follows row 5 (60 s),
+    # the next row 65 (660 s), then the end state.
+    import types
+
+    import icesph.run as run_module
+
+    clock = {"t": 0.0}
+    original = TimeSeriesWriter.write
+
+    def write(self, row):
+        clock["t"] += 10.0
+        original(self, row)
+
+    written = []
+    real = run_module.write_checkpoint
+
+    def spy(out_dir, arrays, meta):
+        written.append(int(meta["step"]))
+        return real(out_dir, arrays, meta)
+
+    monkeypatch.setattr(TimeSeriesWriter, "write", write)
+    monkeypatch.setattr(run_module, "_time", types.SimpleNamespace(perf_counter=lambda: clock["t"]))
+    monkeypatch.setattr(run_module, "write_checkpoint", spy)
+    cfg = load_case("cantilever", ["numerics.spacing=0.05", "time.end_time=0.1", "time.output_interval=0.001"])
+    assert cfg.time.checkpoint_wall_seconds == 600.0 and cfg.time.checkpoint_interval_steps == 0
+    res = run_module.run_case(cfg, tmp_path / "run", plots=False, log=lambda *a: None)
+    out_every = max(1, round(cfg.time.output_interval / res.summary["dt"]))
+    assert res.summary["steps"] > 66 * out_every
+    assert written == [5 * out_every, 65 * out_every, res.summary["steps"]]
 
 
 def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeypatch):

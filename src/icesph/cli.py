@@ -155,7 +155,8 @@ def _parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="run a case, or resume one")
     common(run, optional_case=True)
-    run.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its newest checkpoint")
+    run.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its newest checkpoint (one stopped before "
+                                                    "its first starts again from the beginning)")
     c = sub.add_parser("cases", help="list the shipped cases")
     c.add_argument("-v", "--verbose", action="store_true")
     chk = sub.add_parser("check", help="run a case (or take a finished run) and print its validation metrics")

@@ -39,6 +39,9 @@ from .water import Water
 __all__ = ["Simulation", "RunResult", "RunInterrupted", "run_case", "prepare_output_dir"]
 
 _RUN_MARKERS = ("summary.json", "case.toml", "timeseries.csv", CHECKPOINT)
+# the first checkpoint comes after at most this much wall time [s], so that a run dying early loses little;
+# then every time.checkpoint_wall_seconds
+FIRST_CHECKPOINT_WALL_SECONDS = 60.0
 
 
 @dataclass
@@ -278,13 +281,22 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
              progress: bool | None = None, plots: bool = True, log=print, resume: bool = False) -> RunResult:
     """Run ``cfg`` into ``out_dir``, or with ``resume`` continue the run there from its checkpoint.
 
-    Raises OutputError before any work if the folder cannot be used (or, when resuming, holds no
-    checkpoint), InstabilityError (after writing everything so far and a last snapshot) if the run blows
-    up, and RunInterrupted after Ctrl-C or SIGTERM, once a checkpoint is written."""
+    A run stopped before its first checkpoint (the folder holds its case.toml, no checkpoint) is started
+    again from the beginning, which ``log`` says in one line.
+
+    Raises OutputError before any work if the folder cannot be used (or, when resuming, holds no run),
+    InstabilityError (after writing everything so far and a last snapshot) if the run blows up, and
+    RunInterrupted after Ctrl-C or SIGTERM, once a checkpoint is written."""
     out_dir = Path(out_dir)
-    if resume:
-        if not (out_dir / CHECKPOINT).is_file():
-            raise OutputError(f"{out_dir} holds no {CHECKPOINT} to resume from")
+    if resume and not (out_dir / CHECKPOINT).is_file():
+        if not (out_dir / "case.toml").is_file():
+            raise OutputError(f"{out_dir} holds no {CHECKPOINT} and no case.toml: no run was started there")
+        log(f"{out_dir} holds no {CHECKPOINT} (the run stopped before its first): starting it again from the "
+            f"beginning")
+        prepare_output_dir(out_dir, overwrite=True)
+        atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))  # so that a kill from here on can resume
+        resume = False
+    elif resume:
         ckpt_arrays, ckpt_meta = read_checkpoint(out_dir / CHECKPOINT)
     else:
         prepare_output_dir(out_dir, overwrite)
@@ -338,6 +350,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     wall0 = _time.perf_counter()
     start_step = sim.step_count
     last_ckpt_step, last_ckpt_wall = sim.step_count, wall0
+    ckpt_wall_gap = min(FIRST_CHECKPOINT_WALL_SECONDS, t_cfg.checkpoint_wall_seconds)  # early, then the schedule
     status = "completed"
     try:
         with _Signals() as signals, _progress(total, progress) as bar:
@@ -362,10 +375,11 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
                     now = _time.perf_counter()
                     if sim.step_count < total and (
                         (ckpt_every and sim.step_count - last_ckpt_step >= ckpt_every)
-                        or now - last_ckpt_wall >= t_cfg.checkpoint_wall_seconds
+                        or now - last_ckpt_wall >= ckpt_wall_gap
                     ):
                         checkpoint()
                         last_ckpt_step, last_ckpt_wall = sim.step_count, now
+                        ckpt_wall_gap = t_cfg.checkpoint_wall_seconds
                 if signals.caught and sim.step_count < total:
                     checkpoint()
                     status = "interrupted"

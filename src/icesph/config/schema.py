@@ -217,7 +217,8 @@ class Time(Strict):
         0, ge=0, description="steps between checkpoints [-] (0: by wall time only)"
     )
     checkpoint_wall_seconds: float = Field(
-        600.0, gt=0, description="wall time between checkpoints [s]; also written on Ctrl-C and SIGTERM"
+        600.0, gt=0, description="wall time between checkpoints [s] (the first after at most 60 s); also written on "
+                     "Ctrl-C and SIGTERM"
     )
 
 

@@ -77,6 +77,27 @@ def test_cli_prints_one_line_without_traceback(tmp_path):
     assert not (tmp_path / "o").exists()  # stopped before any work
 
 
+def test_cli_error_in_a_set_value_names_the_argument_not_the_case_file(capsys):
+    # the shipped case file is not wrong: the message names the --set argument (or --end-time) as typed
+    assert main(["run", "oscillating-plate", "--set", "numerics.spacing=abc"]) == 2
+    err = capsys.readouterr().err
+    assert err == "error: --set numerics.spacing=abc: numerics.spacing = 'abc': input should be a valid number\n"
+    assert main(["run", "oscillating-plate", "--end-time", "nan", "--set", "material.density=-1"]) == 2
+    err = capsys.readouterr().err
+    assert str(case_path("oscillating-plate")) not in err
+    assert "--set material.density=-1: material.density = -1: input should be greater than 0" in err
+    assert "--end-time nan: time.end_time = nan: expected a finite number" in err
+
+
+def test_error_in_the_case_file_still_names_the_file(tmp_path, capsys):
+    bad = tmp_path / "c.toml"
+    bad.write_text(case_path("cantilever").read_text().replace("tip_load = -1000.0", "tip_load = 'x'"))
+    assert main(["run", str(bad), "--set", "material.density=-1"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {bad}:"), err
+    assert f"\n  setup.tip_load = 'x'" in err and "\n  --set material.density=-1: material.density = -1" in err
+
+
 def test_cli_bad_set_syntax(capsys):
     assert main(["run", "oscillating-plate", "--set", "nonsense"]) == 2
     assert "key.path=value" in capsys.readouterr().err

@@ -21,15 +21,18 @@ def _load(args):
     from .config import load_case
 
     overrides = list(args.set or [])
+    given_as = [f"--set {item}" for item in overrides]  # an error in an override names it, not the case file
     if getattr(args, "end_time", None) is not None:
         overrides.append(f"time.end_time={args.end_time!r}")
+        given_as.append(f"--end-time {args.end_time!r}")
     if getattr(args, "quick", False):
         from .cases.registry import CASES, case_module
 
         if args.case not in CASES:
             raise CaseError(f"--quick needs a shipped case name, got {args.case!r}")
-        overrides = list(case_module(args.case).QUICK) + overrides
-    return load_case(args.case, overrides)
+        quick = list(case_module(args.case).QUICK)
+        overrides, given_as = quick + overrides, [f"--quick ({item})" for item in quick] + given_as
+    return load_case(args.case, overrides, given_as)
 
 
 def _cmd_run(args) -> int:
@@ -45,7 +48,7 @@ def _cmd_run(args) -> int:
         if not (out / "case.toml").is_file():
             raise OutputError(f"--resume {out}: no case.toml there; is it an icesph output folder?")
         extra = [f"time.end_time={args.end_time!r}"] if args.end_time is not None else []
-        cfg = load_case(out / "case.toml", extra)
+        cfg = load_case(out / "case.toml", extra, [f"--end-time {args.end_time!r}"] if extra else None)
         run_case(cfg, out, device=args.device, resume=True)
         return 0
     if not args.case:

@@ -76,11 +76,15 @@ def _tags() -> set[str]:
     return {*CASES, *MATERIAL_MODELS, "box", "disc", "polygon"}
 
 
-def _format_error(err: dict) -> str:
+def _error_key(err: dict) -> str:
     raw = list(err["loc"])
     tags = _tags()
     loc = [str(p) for k, p in enumerate(raw) if not (k > 0 and isinstance(p, str) and p in tags)]
-    key = ".".join(loc) or "(case)"
+    return ".".join(loc)
+
+
+def _format_error(err: dict) -> str:
+    key = _error_key(err) or "(case)"
     kind, msg, value = err["type"], err["msg"], err.get("input")
     if kind == "missing":
         return f"{key}: required key is missing"
@@ -100,22 +104,44 @@ def _format_error(err: dict) -> str:
     return f"{key} = {value!r}: {msg[0].lower() + msg[1:]}"
 
 
-def parse_case(table: dict, label: str = "case"):
-    """Validate a raw table into a case config (:func:`~icesph.config.schema.case_config_model`)."""
+def _source(key: str, sources: dict[str, str]) -> str | None:
+    """The override that set ``key`` (or a table above or below it), if one did."""
+    for set_key, given in reversed(sources.items()):
+        if key and (key == set_key or key.startswith(set_key + ".") or set_key.startswith(key + ".")):
+            return given
+    return None
+
+
+def parse_case(table: dict, label: str = "case", sources: dict[str, str] | None = None):
+    """Validate a raw table into a case config (:func:`~icesph.config.schema.case_config_model`).
+
+    ``sources`` maps the keys that overrides set to how each was given (``--set numerics.spacing=abc``): an
+    error in such a key names that instead of ``label`` (the case file, which is not wrong)."""
     from .schema import case_config_model
 
     try:
         return case_config_model().model_validate(table)
     except ValidationError as e:
-        lines = [_format_error(err) for err in e.errors()]
-        raise CaseError(f"{label}: " + ("\n  ".join([""] + lines) if len(lines) > 1 else lines[0])) from None
+        found = [(_source(_error_key(err), sources or {}), _format_error(err)) for err in e.errors()]
+        if len(found) == 1:
+            given, line = found[0]
+            raise CaseError(f"{given or label}: {line}") from None
+        lines = [f"{given}: {line}" if given else line for given, line in found]
+        head = label if any(given is None for given, _ in found) else "the overrides"
+        raise CaseError(f"{head}: " + "\n  ".join([""] + lines)) from None
 
 
-def load_case(case: str | Path, overrides: list[str] | None = None):
-    """Read, override and validate a case; returns the config."""
+def load_case(case: str | Path, overrides: list[str] | None = None, given_as: list[str] | None = None):
+    """Read, override and validate a case; returns the config.
+
+    ``given_as`` says how each override was given, for messages (by default the override itself; the
+    command line passes e.g. ``--set numerics.spacing=abc`` or ``--end-time -1.0``)."""
     table, label = read_case_table(case)
-    table = apply_overrides(table, overrides or [])
-    return parse_case(table, label)
+    overrides = overrides or []
+    table = apply_overrides(table, overrides)
+    given_as = given_as or overrides
+    sources = {item.partition("=")[0].strip(): given for item, given in zip(overrides, given_as)}
+    return parse_case(table, label, sources)
 
 
 def resolved_toml(config) -> str:

@@ -192,3 +192,67 @@ def test_moment_on_a_floor_is_its_load_times_the_lever_arm(floor_kind):
     assert row["floor_mx"] == pytest.approx(fz * yc, rel=1e-3)
     assert row["floor_my"] == pytest.approx(-fz * xc, rel=1e-3)
     assert abs(row["floor_mz"]) < 1e-3 * abs(fz) * math.hypot(xc, yc)
+
+
+@pytest.fixture(scope="module")
+def bend_3d(tmp_path_factory):
+    """The quick three-point bend in 3D (4 particles wide, free sides) to just past its peak, with the
+    bearings built in (rings of particles on cylinders) and as meshed cylinders (128 sides)."""
+    from icesph.cases.registry import case_module
+    from icesph.config import load_case
+    from icesph.run import run_case
+
+    out = {}
+    for shape in ("disc", "mesh"):
+        cfg = load_case("three-point-bending", list(case_module("three-point-bending").QUICK) + [
+            "case.dimension=3", "setup.width=0.035", f'setup.bearing_shape="{shape}"', "time.end_time=0.03"])
+        out[shape] = (cfg, run_case(cfg, tmp_path_factory.mktemp(shape) / "run", progress=False, plots=False,
+                                    log=lambda *a: None).series)
+    return out
+
+
+def test_meshed_bearings_bend_the_beam_as_the_built_in_ones(bend_3d):
+    # The same bend with the bearings as built-in cylinders and as meshed cylinders (filled on the lattice by
+    # signed distance, a stepped surface where the rings are round): the initial slope dF/d(delta) and the
+    # peak load agree within 2% (the issue's bound; the quick runs to the break measured 0.14% and 1.05%,
+    # docs/validation.md; two particles wide the peaks differ by 4.7%, the slopes by 0.15%: the ends of the
+    # bearings weigh more on a narrower beam), and both slopes are beam theory's (plane stress, Timoshenko) within 5%, the 2D
+    # check's tolerance. A bearing whose normals pointed inwards would pull the beam, one at the wrong radius
+    # would move the span.
+    from icesph.cases import three_point_bending as tpb
+
+    got = {k: tpb.initial_stiffness(s, cfg) for k, (cfg, s) in bend_3d.items()}
+    assert got["mesh"][0] == pytest.approx(got["disc"][0], rel=0.02), got
+    assert got["mesh"][1] == pytest.approx(got["disc"][1], rel=0.02), got
+    cfg = bend_3d["disc"][0]
+    for k, (slope, _) in got.items():
+        assert slope * tpb.compliance(cfg) == pytest.approx(1.0, abs=0.05), (k, slope * tpb.compliance(cfg))
+
+
+def test_a_hull_body_writes_its_moving_surface_beside_the_snapshots(tmp_path):
+    # A hull (the parametric default) moving at 0.1 m/s past a coarse floating plate: bodies.xdmf indexes one
+    # surface file per snapshot, whose vertices are the hull's own moved by v t (to round-off), and every
+    # file it names exists; the run's time series carries the ship's force and moment columns.
+    import h5py
+
+    from icesph.bodies.hull import HullParameters, hull_mesh
+    from icesph.cases.registry import case_path
+    from icesph.config import load_case
+    from icesph.run import run_case
+
+    over = ["setup.sheet_radius=0.5", "setup.load_radius=0.05", "numerics.spacing=0.04", "numerics.hourglass=0.0",
+            "time.end_time=0.02", "time.output_interval=0.005", "time.snapshot_interval=0.01",
+            'bodies=[{name="ship", layers=2, velocity=[0.1, 0.0, 0.0], shape={type="hull", translate=[-4.0, 0.0, -0.34]}}]']
+    cfg = load_case(case_path("floating-plate"), over)
+    res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None)
+    assert {"ship_fx", "ship_mx", "ship_my", "ship_mz", "ship_ux"} <= set(res.series)
+    text = (tmp_path / "run" / "bodies.xdmf").read_text()
+    files = sorted((tmp_path / "run" / "surfaces").glob("surf_*.h5"))
+    assert len(files) == len(list((tmp_path / "run" / "snapshots").glob("snap_*.h5"))) >= 3
+    hull = hull_mesh(HullParameters())
+    for f in files:
+        assert f"surfaces/{f.name}:/ship/vertices" in text
+        with h5py.File(f, "r") as h:
+            t = float(h.attrs["time"])
+            np.testing.assert_allclose(h["ship/vertices"][...], hull.vertices + [-4.0 + 0.1 * t, 0.0, -0.34], atol=1e-12)
+            np.testing.assert_array_equal(h["ship/faces"][...], hull.faces)

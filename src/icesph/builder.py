@@ -69,6 +69,8 @@ class ModelBuilder:
         self._normals: list[np.ndarray] = []
         self.bodies: list[Body] = []
         self._loads: list[tuple[np.ndarray, np.ndarray]] = []
+        #: body name -> (vertices, faces) of the bodies that have a triangle surface (for the output)
+        self.surfaces: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.load_window = (0.0, 0.0)
 
     @property
@@ -91,10 +93,12 @@ class ModelBuilder:
         self._solid_stress.append(sig)
         return slice(start, start + len(positions))
 
-    def add_body(self, body: Body, positions: np.ndarray, normals: np.ndarray | None = None) -> int:
+    def add_body(self, body: Body, positions: np.ndarray, normals: np.ndarray | None = None,
+                 surface: tuple[np.ndarray, np.ndarray] | None = None) -> int:
         """Add a wall or rigid body made of the dummy particles at ``positions``; returns its index.
         ``normals``: outward unit surface normals at them (:func:`icesph.bodies.shape_normals`), required for
-        a dummy body with unilateral (frictionless or Coulomb) contact."""
+        a dummy body with unilateral (frictionless or Coulomb) contact; ``surface``: its triangle surface
+        (vertices, faces), written beside the snapshots (:mod:`icesph.io.surfaces`)."""
         index = len(self.bodies)
         positions = np.asarray(positions, dtype=float).reshape(-1, 3)
         if len(positions) == 0:
@@ -108,6 +112,8 @@ class ModelBuilder:
         else:
             n = np.zeros_like(positions)
         self._normals.append(n)
+        if surface is not None:
+            self.surfaces[body.name] = (np.asarray(surface[0], float), np.asarray(surface[1], np.int32))
         self.bodies.append(body)
         self._dummy.append(positions)
         self._dummy_body.append(np.full(len(positions), index, dtype=np.int32))
@@ -181,6 +187,8 @@ class ModelBuilder:
             body_motion_time=wp.array(motion_t.astype(dt), dtype=F, device=device),
             body_motion_velocity=wp.array(motion_v.astype(dt), dtype=V, device=device),
             load_window=self.load_window,
-            host={"x0": x0, "body": body},
+            host={"x0": x0, "body": body,
+                  "surfaces": {name: (v, f, next(b for b in self.bodies if b.name == name))
+                               for name, (v, f) in self.surfaces.items()}},
         )
         return model, velocity

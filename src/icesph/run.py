@@ -32,6 +32,7 @@ from .io.atomic import atomic_write_json, atomic_write_text
 from .io.checkpoint import CHECKPOINT, read_checkpoint, write_checkpoint
 from .io.plots import plot_run
 from .io.snapshots import SnapshotWriter
+from .io.surfaces import SurfaceWriter
 from .io.timeseries import TimeSeriesWriter, read_timeseries
 from .materials import material_from_config
 from .water import Water
@@ -214,12 +215,12 @@ def prepare_output_dir(out_dir: Path, overwrite: bool) -> None:
             raise OutputError(
                 f"output folder {out_dir} already holds a run; pass --overwrite to replace it or --out to choose another"
             )
-        for name in (*_RUN_MARKERS, "particles.xdmf"):
+        for name in (*_RUN_MARKERS, "particles.xdmf", "bodies.xdmf"):
             (out_dir / name).unlink(missing_ok=True)
-        snaps = out_dir / "snapshots"
-        if snaps.is_dir():
-            for f in snaps.glob("snap_*.h5"):
-                f.unlink()
+        for folder, pattern in (("snapshots", "snap_*.h5"), ("surfaces", "surf_*.h5")):
+            if (out_dir / folder).is_dir():
+                for f in (out_dir / folder).glob(pattern):
+                    f.unlink()
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         probe = out_dir / f".write-test-{os.getpid()}"
@@ -316,12 +317,14 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     }
     columns = ["time", "step", "dt"] + sim.diagnostics.columns()
     snaps = SnapshotWriter(out_dir, model.host["x0"], model.host["body"])
+    surfaces = SurfaceWriter(out_dir, model.host.get("surfaces", {}))
     try:
         if resume:
             sim.restore(ckpt_arrays, ckpt_meta)
             atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))  # e.g. a new end time
             _truncate_timeseries(out_dir / "timeseries.csv", sim.step_count)
             snaps.adopt_existing(sim.step_count)
+            surfaces.adopt_existing(sim.step_count)
             summary["resumed_from_step"] = sim.step_count
         else:
             atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))
@@ -338,6 +341,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
         if snapshot:
             arrays = sim.state.to_numpy()
             snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))
+            surfaces.write(sim.step_count, sim.time)
 
     def checkpoint():
         write_checkpoint(out_dir, sim.checkpoint_arrays(), sim.checkpoint_meta())

@@ -50,4 +50,5 @@ def add_bodies(builder, bodies) -> None:
         reference = tuple(b.moment_reference) if b.moment_reference is not None else tuple(x.mean(axis=0))
         body = Body(name=b.name, velocity=tuple(b.velocity), motion=tuple(tuple(r) for r in b.motion),
                     contact=b.contact, friction=b.friction_coefficient, moment_reference=reference)
-        builder.add_body(body, x, shape_normals(shape, x, builder.spacing, builder.dim))
+        surface = (shape.vertices, shape.faces) if isinstance(shape, TriangleMesh) else None
+        builder.add_body(body, x, shape_normals(shape, x, builder.spacing, builder.dim), surface)

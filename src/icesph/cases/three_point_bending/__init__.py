@@ -115,6 +115,10 @@ def _bearing(cfg, x: float, y: float):
     return TriangleMesh.from_trimesh(cylinder, label="bearing", translate=(x, y, 0.5 * b))
 
 
+def _surface(shape):
+    return (shape.vertices, shape.faces) if hasattr(shape, "faces") else None
+
+
 def build(cfg, builder) -> CaseBuild:
     from ...errors import CaseError
 
@@ -135,7 +139,7 @@ def build(cfg, builder) -> CaseBuild:
         shape = _bearing(cfg, x, -r)
         pts = shape_particles(shape, dx, dim, s.bearing_layers)
         pts = pts[pts[:, 1] < 0.0]
-        builder.add_body(Body(name=name), pts, shape_normals(shape, pts, dx, dim))
+        builder.add_body(Body(name=name), pts, shape_normals(shape, pts, dx, dim), _surface(shape))
     if s.ramp_time > 0:
         motion = ((0.0, 0.0, 0.0, 0.0), (s.ramp_time, 0.0, -s.load_speed, 0.0))
     else:
@@ -143,7 +147,7 @@ def build(cfg, builder) -> CaseBuild:
     shape = _bearing(cfg, xc, h + r)
     pts = shape_particles(shape, dx, dim, s.bearing_layers)
     pts = pts[pts[:, 1] > h]
-    builder.add_body(Body(name="load", motion=motion), pts, shape_normals(shape, pts, dx, dim))
+    builder.add_body(Body(name="load", motion=motion), pts, shape_normals(shape, pts, dx, dim), _surface(shape))
     zc = 0.5 * b
     probes = [
         Probe("mid_uy", (xc, 0.5 * h, zc), 1),

@@ -23,6 +23,9 @@ CASES = {
     "three-point-bending": "three_point_bending",
     "floating-beam": "floating_beam",
     "floating-plate": "floating_plate",
+    "icebreaker": "icebreaker",
+    "icebreaker-60mm": "icebreaker/case_60mm.toml",
+    "icebreaker-reduced": "icebreaker/case_reduced.toml",
     "sloping-structure": "sloping_structure",
     "sloping-structure-31mpa": "sloping_structure/case_31mpa.toml",
 }

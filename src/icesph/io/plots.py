@@ -80,19 +80,21 @@ def plot_plastic_strain(run_dir: str | Path, softened_strain: float, figsize=(10
 
 
 def plot_sheet(run_dir: str | Path, field: str = "deflection", up: int = 2, softened_strain: float | None = None,
-               bodies: bool = True, name: str | None = None) -> Path | None:
+               bodies: bool = True, name: str | None = None, snapshot: str | Path | None = None,
+               xlim=None, ylim=None) -> Path | None:
     """``sheet_<field>.png`` for a 3D sheet: a plan view (the top particle of each column of ice, coloured by
     ``field``) above a side view (the ice within one spacing of the section through the sheet's centre,
     across the first horizontal axis), from the last snapshot; bodies in grey. ``field``: ``"deflection"``
     (the displacement along ``up`` [m]) or ``"plastic_strain"`` (saturating at ``softened_strain``).
+    ``snapshot``: that file instead of the last; ``xlim``, ``ylim``: the plan view's window [m].
     Returns the path, None without a snapshot."""
     import h5py
 
     run_dir = Path(run_dir)
     snaps = sorted((run_dir / "snapshots").glob("snap_*.h5"))
-    if not snaps:
+    if not snaps and snapshot is None:
         return None
-    with h5py.File(snaps[-1], "r") as f:
+    with h5py.File(snapshot if snapshot is not None else snaps[-1], "r") as f:
         x, body = f["position"][...], f["body"][...]
         values = f["displacement"][:, up] if field == "deflection" else f["plastic_strain"][...]
         time = float(f.attrs["time"])
@@ -112,6 +114,10 @@ def plot_sheet(run_dir: str | Path, field: str = "deflection", up: int = 2, soft
     sc = ax_plan.scatter(xi[order, a], xi[order, b], s=2, c=vi[order], cmap=cmap, vmin=vmin, vmax=vmax)
     fig.colorbar(sc, ax=ax_plan, label=label)
     ax_plan.set_aspect("equal")
+    if xlim is not None:
+        ax_plan.set_xlim(*xlim)
+    if ylim is not None:
+        ax_plan.set_ylim(*ylim)
     ax_plan.set_xlabel(f"{'xyz'[a]} [m]")
     ax_plan.set_ylabel(f"{'xyz'[b]} [m]")
     ax_plan.set_title(f"plan view, t = {time:.4g} s")

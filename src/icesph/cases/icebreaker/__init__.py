@@ -1,0 +1,298 @@
+r"""An icebreaker in level ice: the breaking pattern and the ice resistance (paper Sec. 5.4, Figs. 13-18).
+
+The parametric Araon-like hull (:mod:`icesph.bodies.hull`, 1:20 model) is towed at a constant speed along
++x into a level sheet (x from 0 to ``sheet_length``, y across, z up; docs/design.md) that floats at its
+draft with the hydrostatic stress (:mod:`icesph.cases.level_ice`), clamped on every edge but the one the
+ship enters (the paper: "the edges of level ice, except the one interacting with ship, are fixed"). The
+ice is the paper's Drucker-Prager model with cohesion softening (crack band, ``material.fracture_energy``),
+floating by Eq. 11 with the dry top of the intact sheet (broken pieces flood). The hull is a body of dummy
+particles with Coulomb friction (``setup.friction_coefficient``).
+
+Measured, written by the run and its check:
+
+* the resistance :math:`R(t) = -F_x`, the ice force on the hull against its course (``ship_fx``); its mean
+  over the window after the bow has entered the ice (the stem past the edge by the bow's waterline length:
+  :func:`resistance_window`), with a standard error from block averages
+  (:func:`icesph.analysis.block_average`), so a run too short shows a large error;
+* beside it Lindqvist's (1989) and Riska et al.'s (1997) estimates for the same hull (its angles measured
+  on the mesh) and ice (:mod:`icesph.resistance`), as ratios, and every figure at full scale by Froude;
+* the breaking pattern: ice broken (fully softened) at the bow, the pieces broken off the sheet
+  (:class:`icesph.cases.level_ice.SheetPieces`) against l_c, the open channel's width behind the bow
+  against the beam.
+
+What the paper does not give is a key with a default stated in ``case.toml``: Poisson ratio, softening,
+hull-ice friction, where the ship starts. The full case (several million particles at H/4) is for a GPU;
+``icebreaker-reduced`` is a sheet a CPU can take, and says what it gives up.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ...analysis import block_average
+from ...bodies import TriangleMesh, shape_normals, shape_particles
+from ...bodies.hull import HullParameters, hull_mesh
+from ...config.base import Strict
+from ...errors import CaseError
+from ...materials import material_from_config
+from ...state import Body
+from ...water import characteristic_length
+from ...water.forces import up_axis
+from ..common import CaseBuild, CheckResult
+from ..level_ice import SheetPieces, add_floating_sheet
+
+__all__ = ["Setup", "build", "check", "details", "postprocess", "QUICK", "resistance_window", "resistance",
+           "estimates"]
+
+#: the quick variant (tests): a small sheet at H/2, the bow's first 0.5 m of hull, 0.25 s of contact
+QUICK = ["setup.sheet_length=0.8", "setup.start_gap=0.06", "setup.sheet_width=1.2", "setup.hull_keep_length=0.5", "numerics.spacing=0.02",
+         "time.end_time=0.25", "time.output_interval=0.005",
+         "time.snapshot_interval=0.125"]
+
+
+class Setup(Strict):
+    kind: Literal["icebreaker"]
+    thickness: float = Field(gt=1.0e-4, le=1.0e2, description="ice thickness H [m]")
+    sheet_length: float = Field(gt=0, le=1.0e4, description="length of the sheet along the course [m]")
+    sheet_width: float = Field(gt=0, le=1.0e4, description="width of the sheet across the course [m]")
+    speed: float = Field(gt=0, le=1.0e2, description="the ship's constant towing speed V [m/s]")
+    start_gap: float = Field(0.05, gt=0, le=1.0e2, description="the stem's distance from the ice edge at t = 0, "
+                                                               "at the waterline [m]")
+    friction_coefficient: float = Field(0.1, ge=0, le=1.0, description="Coulomb friction mu between hull and ice [-]")
+    ship: HullParameters = Field(HullParameters(), description="the parametric hull (icesph.bodies.hull), [setup.ship]")
+    hull_keep_length: float = Field(0.0, ge=0, le=1.0e3, description="keep the hull's particles only this far aft "
+                                    "of the stem [m] (0: the whole hull), for runs too short for the ice to reach the rest")
+    hull_top_margin: float = Field(0.1, gt=0, le=1.0e2, description="keep the hull's particles only up to this "
+                                   "height above the waterline [m] (the ice never climbs the deck)")
+    scale: float = Field(20.0, gt=0, le=1.0e3, description="model scale lambda = full / model, for the full-scale "
+                                                          "figures (Froude) [-]")
+    blocks: int = Field(8, ge=2, le=1000, description="blocks of the resistance's block average [-]")
+
+
+def _ship_x0(s) -> float:
+    """x of the hull's own origin at t = 0, so that the stem at the waterline is ``start_gap`` before x = 0."""
+    return -s.start_gap - s.ship.stem_x
+
+
+def resistance_window(cfg) -> tuple[float, float]:
+    """(start, end) [s] of the resistance average: from the moment the stem has gone the bow's waterline
+    length past the ice edge (the whole bow in the ice, the paper's "completely entered") to the end of the
+    run, or to the moment the stem comes within two beams of the far clamp, whichever is first."""
+    s = cfg.setup
+    start = (s.start_gap + s.ship.bow_length) / s.speed
+    end = min(cfg.time.end_time, (s.start_gap + s.sheet_length - 2.0 * s.ship.beam) / s.speed)
+    return start, end
+
+
+def build(cfg, builder) -> CaseBuild:
+    s, dx, m = cfg.setup, cfg.numerics.spacing, cfg.material
+    if cfg.case.dimension != 3:
+        raise CaseError(f"case.dimension = {cfg.case.dimension!r}: the icebreaker case is 3D")
+    if cfg.water is None:
+        raise CaseError("icebreaker: the case needs a [water] table")
+    up, g = up_axis(cfg.physics.gravity)
+    if abs(up[2] - 1.0) > 1e-12:
+        raise CaseError(f"physics.gravity = {cfg.physics.gravity!r}: the icebreaker case expects gravity along -z")
+    if s.sheet_width <= s.ship.beam + 4 * dx:
+        raise CaseError(f"setup.sheet_width = {s.sheet_width!r}: expected wider than the hull's beam "
+                        f"({s.ship.beam!r} m) and four spacings, or the ship breaks no channel")
+    w = cfg.water
+    sheet = add_floating_sheet(
+        builder, lo=(0.0, -0.5 * s.sheet_width), hi=(s.sheet_length, 0.5 * s.sheet_width), thickness=s.thickness,
+        level=w.level, ice_density=m.density, water_density=w.density, gravity=g, poisson_ratio=m.poisson_ratio,
+        clamped=("x+", "y-", "y+"), key="setup")
+    if s.ship.draft <= w.level - sheet.bottom:
+        raise CaseError(f"setup.ship.draft = {s.ship.draft!r}: the hull does not reach below the ice "
+                        f"({w.level - sheet.bottom:.4g} m under the water), so it meets only its edge")
+    x0 = _ship_x0(s)
+    mesh = TriangleMesh.from_trimesh(hull_mesh(s.ship), label="setup.ship", translate=(x0, 0.0, w.level - s.ship.draft))
+    pts = shape_particles(mesh, dx, 3, 3)
+    keep = pts[:, 2] < w.level + s.hull_top_margin
+    if s.hull_keep_length > 0:
+        keep &= pts[:, 0] > -s.start_gap - s.hull_keep_length
+    pts = pts[keep]
+    from scipy.spatial import cKDTree
+
+    gap, _ = cKDTree(sheet.positions).query(pts, k=1, distance_upper_bound=2.0 * builder.smoothing_length)
+    if np.any(np.isfinite(gap)):
+        raise CaseError(f"setup.start_gap = {s.start_gap!r}: the hull starts inside the ice or within the kernel's "
+                        f"reach of it (a hull particle {float(np.min(gap)):.3g} m from the ice, closer than "
+                        f"2h = {2 * builder.smoothing_length:.3g} m); expected a larger gap")
+    body = Body(name="ship", velocity=(s.speed, 0.0, 0.0), contact="coulomb" if s.friction_coefficient > 0 else
+                "frictionless", friction=s.friction_coefficient,
+                moment_reference=(x0, 0.0, w.level))  # midship on the centreline, at the waterline
+    builder.add_body(body, pts, shape_normals(mesh, pts, dx, 3), (mesh.vertices, mesh.faces))
+    anchor = np.zeros(sheet.counts, dtype=bool)
+    anchor[-1], anchor[:, 0], anchor[:, -1] = True, True, True  # the cells along the clamped edges
+    monitor = SheetPieces(sheet.positions, dx, sheet.lo, sheet.counts, material_from_config(m).softened_strain,
+                          anchor=anchor, solid_count=len(sheet.positions), min_piece=sheet.counts[-1] ** 2)
+    return CaseBuild(monitors=[monitor], dry_top=lambda: monitor.sheet)
+
+
+# -- measurements ------------------------------------------------------------------------------------------
+def resistance(series, cfg) -> dict:
+    """R = -ship_fx [N] over the window (:func:`resistance_window`): mean, standard error, window."""
+    start, end = resistance_window(cfg)
+    out = block_average(series["time"], -series["ship_fx"], start, end, cfg.setup.blocks)
+    out.update(start=start, end=end)
+    return out
+
+
+def estimates(cfg) -> dict:
+    """Lindqvist's and Riska's resistance [N] for the case's hull (angles measured on its mesh), ice and
+    speed, at model scale; the bending strength is the Drucker-Prager cone's uniaxial tensile strength."""
+    from ...resistance import IceSheet, lindqvist, riska_model_scale, ship_from_hull
+
+    s, m = cfg.setup, cfg.material
+    mat = material_from_config(m)
+    ship = ship_from_hull(s.ship)
+    ice = IceSheet(thickness=s.thickness, flexural_strength=mat.uniaxial_tensile_strength(),
+                   youngs_modulus=m.youngs_modulus, friction=s.friction_coefficient, poisson_ratio=m.poisson_ratio,
+                   density=m.density, water_density=cfg.water.density)
+    return {"lindqvist": lindqvist(ship, ice, s.speed).total,
+            "riska": riska_model_scale(ship, s.thickness, s.speed, s.scale)}
+
+
+def _last_snapshot(run_dir):
+    import h5py
+
+    snaps = sorted((Path(run_dir) / "snapshots").glob("snap_*.h5"))
+    if not snaps:
+        return None
+    with h5py.File(snaps[-1], "r") as f:
+        return {k: f[k][...] for k in ("position", "displacement", "plastic_strain", "body")} | {
+            "time": float(f.attrs["time"])}
+
+
+def breaking(run_dir, cfg) -> dict:
+    """From the last snapshot: the fully softened ice within a beam of the stem's path (cracked at the bow),
+    the channel's width (twice the smallest |y| of the intact sheet over the stations the whole bow has
+    passed) over the beam, and the pieces' median size (square root of their plan area) over l_c."""
+    snap = _last_snapshot(run_dir)
+    s, dx = cfg.setup, cfg.numerics.spacing
+    if snap is None:
+        return {}
+    ice = snap["body"] < 0
+    x0 = (snap["position"] - snap["displacement"])[ice]
+    eps = snap["plastic_strain"][ice]
+    softened = material_from_config(cfg.material).softened_strain
+    stem = -s.start_gap + s.speed * snap["time"]
+    path = (x0[:, 0] < stem + 2 * dx) & (np.abs(x0[:, 1]) < s.ship.beam)
+    out = {"cracked_at_bow": int(np.sum(path & (eps >= softened))), "stem_x": stem}
+    # the sheet and its pieces, as the monitor finds them
+    counts = (int(round(s.sheet_length / dx)), int(round(s.sheet_width / dx)), max(1, int(round(s.thickness / dx))))
+    lo = np.array([0.0, -0.5 * counts[1] * dx, x0[:, 2].min() - 0.5 * dx])
+    anchor = np.zeros(counts, dtype=bool)
+    anchor[-1], anchor[:, 0], anchor[:, -1] = True, True, True
+    mon = SheetPieces(x0, dx, lo, counts, softened, anchor=anchor, min_piece=counts[-1] ** 2)
+    mon.sample({"eps_p": eps})
+    lab, _ = mon.labels(eps)
+    sheet_id = lab[mon.index][mon.sheet]
+    sheet_id = int(sheet_id[0]) if len(sheet_id) else -1
+    sizes = np.bincount(lab.ravel())[1:]
+    ids = np.nonzero(sizes >= counts[-1] ** 2)[0] + 1
+    ids = ids[ids != sheet_id]
+    lc = characteristic_length(cfg.material.youngs_modulus, cfg.material.poisson_ratio, counts[-1] * dx,
+                               cfg.water.density, up_axis(cfg.physics.gravity)[1])
+    out["pieces"] = len(ids)
+    out["piece_size_over_lc"] = (float(np.median(np.sqrt(sizes[ids - 1] / counts[-1]) * dx)) / lc
+                                 if len(ids) else float("nan"))
+    behind = x0[:, 0] < stem - s.ship.bow_length
+    if behind.any():
+        intact_behind = mon.sheet & behind
+        half = float(np.min(np.abs(x0[intact_behind, 1]))) if intact_behind.any() else 0.5 * s.sheet_width
+        out["channel_over_beam"] = 2.0 * half / s.ship.beam
+    return out
+
+
+def check(run_dir, series, cfg) -> list[CheckResult]:
+    """Ice broken at the bow; the resistance's mean over the window with its standard error, settled; the
+    resistance against Lindqvist (aim: 0.67 to 1.5 times); the channel and the pieces, as context."""
+    out = []
+    b = breaking(run_dir, cfg)
+    cracked = b.get("cracked_at_bow", 0)
+    out.append(CheckResult("fully softened ice at the bow [-]", cracked, 1, ">= 1 (the bow breaks ice)", cracked >= 1))
+    r = resistance(series, cfg)
+    est = estimates(cfg)
+    if math.isfinite(r["mean"]):
+        out.append(CheckResult("mean resistance R [N]", r["mean"], est["lindqvist"], "0.67-1.5 x Lindqvist (aim)",
+                               0.67 <= r["mean"] / est["lindqvist"] <= 1.5, "N"))
+        out.append(CheckResult("standard error of R / R [-]", r["stderr"] / abs(r["mean"]), 0.0,
+                               "< 0.1 (the run was long enough)", r["stderr"] < 0.1 * abs(r["mean"])))
+    else:
+        start, end = resistance_window(cfg)
+        out.append(CheckResult("mean resistance R [N]", float("nan"), est["lindqvist"],
+                               f"window {start:.3g}-{end:.3g} s: run too short", False, "N"))
+    if "channel_over_beam" in b:
+        c = b["channel_over_beam"]
+        out.append(CheckResult("channel width / beam [-]", c, 1.0, "1-1.5 (an open channel)", 1.0 <= c <= 1.5))
+    return out
+
+
+def details(run_dir, series, cfg) -> list[str]:
+    s = cfg.setup
+    r, est, b = resistance(series, cfg), estimates(cfg), breaking(run_dir, cfg)
+    lam = s.scale
+    lines = [f"resistance window {r['start']:.4g} to {r['end']:.4g} s (bow entered to end): mean {r['mean']:.4g} N, "
+             f"standard error {r['stderr']:.3g} N over {s.blocks} blocks of {r['samples']} samples",
+             f"Lindqvist {est['lindqvist']:.4g} N, Riska {est['riska']:.4g} N (model scale); "
+             f"R / Lindqvist = {r['mean'] / est['lindqvist']:.3g}, R / Riska = {r['mean'] / est['riska']:.3g}",
+             f"full scale (lambda = {lam:g}): V = {s.speed * math.sqrt(lam):.4g} m/s "
+             f"({s.speed * math.sqrt(lam) / (1852 / 3600):.3g} kn), H = {s.thickness * lam:.4g} m, "
+             f"R = {r['mean'] * lam**3 / 1e3:.4g} kN, Lindqvist {est['lindqvist'] * lam**3 / 1e3:.4g} kN, "
+             f"Riska {est['riska'] * lam**3 / 1e3:.4g} kN"]
+    if b:
+        lines.append(f"breaking: {b['cracked_at_bow']} fully softened particles along the bow's path, {b['pieces']} "
+                     f"pieces broken off, median size {b['piece_size_over_lc']:.3g} l_c"
+                     + (f", channel {b['channel_over_beam']:.3g} beams wide" if "channel_over_beam" in b else ""))
+    return lines
+
+
+def postprocess(run_dir, series, cfg) -> list[Path]:
+    """R(t) with the window and its mean (Fig. 17); the breaking pattern in plan view at up to four snapshot
+    times, and the bow's and the stern's region at the end (Figs. 14, 15), coloured by plastic strain."""
+    from ...io.plots import plot_sheet, plt, save_figure
+
+    run_dir = Path(run_dir)
+    s = cfg.setup
+    written = []
+    r = resistance(series, cfg)
+    t = series["time"]
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(t, -series["ship_fx"], lw=0.8, label="R = -F_x (icesph)")
+    ax.axvspan(r["start"], r["end"], color="0.9", label="averaging window")
+    if math.isfinite(r["mean"]):
+        ax.axhline(r["mean"], color="k", lw=1.5, label=f"mean {r['mean']:.3g} +- {r['stderr']:.2g} N")
+    est = estimates(cfg)
+    ax.axhline(est["lindqvist"], color="g", ls="--", lw=1, label=f"Lindqvist {est['lindqvist']:.3g} N")
+    ax.axhline(est["riska"], color="m", ls=":", lw=1, label=f"Riska {est['riska']:.3g} N")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("ice resistance [N] (model scale)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    written.append(save_figure(fig, run_dir / "ice_resistance.png"))
+    softened = material_from_config(cfg.material).softened_strain
+    snaps = sorted((run_dir / "snapshots").glob("snap_*.h5"))
+    for k, snap in enumerate(snaps[1:][-4:]):
+        path = plot_sheet(run_dir, field="plastic_strain", softened_strain=softened, snapshot=snap,
+                          name=f"breaking_pattern_{k}.png")
+        if path is not None:
+            written.append(path)
+    if snaps:
+        import h5py
+
+        with h5py.File(snaps[-1], "r") as f:
+            stem = -s.start_gap + s.speed * float(f.attrs["time"])
+        half = 1.5 * s.ship.beam
+        for label, xlim in (("bow", (stem - 2.0 * s.ship.bow_length, stem + s.ship.bow_length)),
+                            ("stern", (stem - s.ship.length_overall - 1.0, stem - s.ship.length_overall + 2.0))):
+            path = plot_sheet(run_dir, field="plastic_strain", softened_strain=softened, xlim=xlim,
+                              ylim=(-half, half), name=f"breaking_{label}.png")
+            if path is not None:
+                written.append(path)
+    return written

@@ -1,0 +1,56 @@
+"""The icebreaker in level ice (paper Sec. 5.4): the quick variant breaks ice at the bow; bad inputs are refused
+in one line before any work; the resistance window and its block average."""
+
+import numpy as np
+import pytest
+
+from icesph.analysis import block_average
+from icesph.cases import icebreaker
+from icesph.config import load_case
+from icesph.errors import CaseError
+from icesph.run import Simulation, run_case
+
+
+def test_quick_icebreaker_breaks_ice_at_the_bow(tmp_path):
+    # The stem meets the edge of a 0.8 m x 1.2 m sheet (H/2) at 3 kn full scale for 0.25 s: ice along the
+    # bow's path softens fully (a crack), the hull is pushed back (R > 0 once in contact: the ship does work on
+    # the ice), and the sheet's far edges stay clamped (the intact sheet keeps most of its particles).
+    cfg = load_case("icebreaker", icebreaker.QUICK)
+    res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None)
+    b = icebreaker.breaking(tmp_path / "run", cfg)
+    assert b["cracked_at_bow"] >= 1
+    late = res.series["time"] > 0.15
+    assert np.mean(-res.series["ship_fx"][late]) > 0.0
+    assert res.series["sheet_fraction"][-1] > 0.9
+
+
+@pytest.mark.parametrize("override,match", [
+    (["setup.start_gap=0.001"], r"setup.start_gap = 0.001: the hull starts inside the ice"),
+    (["setup.speed=0.0"], r"setup.speed = 0.0: input should be greater than 0"),
+    (["setup.sheet_width=0.9"], r"setup.sheet_width = 0.9: expected wider than the hull's beam"),
+    (["setup.ship.draft=0.03", "setup.ship.panel_size=0.01"], r"setup.ship.draft = 0.03: the hull does not reach below the ice"),
+    (["setup.ship.bow_length=9.0"], r"setup.ship.bow_length = 9.0: expected less than"),
+])
+def test_bad_icebreaker_inputs_are_refused_before_any_work(override, match):
+    with pytest.raises(CaseError, match=match):
+        Simulation(load_case("icebreaker", icebreaker.QUICK + override))
+
+
+def test_window_starts_when_the_bow_is_in_and_block_errors_shrink_with_noise():
+    # The window opens when the stem has gone the bow's waterline length past the edge: (gap + L_bow) / V.
+    cfg = load_case("icebreaker")
+    start, end = icebreaker.resistance_window(cfg)
+    assert start == pytest.approx((0.05 + 1.6) / 0.345)
+    assert end == pytest.approx(20.0)
+    # block average of a constant plus white noise: the mean to the noise's standard error, and the error
+    # estimate within 40% of sigma / sqrt(n) with 8 blocks (a chi distribution with 7 degrees of freedom); a
+    # linear drift shows as an error far larger than the noise's
+    rng = np.random.default_rng(1)
+    t = np.linspace(0.0, 10.0, 8001)
+    y = 50.0 + rng.normal(0.0, 5.0, len(t))
+    r = block_average(t, y, 2.0, 10.0, blocks=8)
+    n = r["samples"]
+    assert r["mean"] == pytest.approx(50.0, abs=4 * 5.0 / np.sqrt(n))
+    assert r["stderr"] == pytest.approx(5.0 / np.sqrt(n), rel=0.4)
+    drift = block_average(t, 50.0 + 2.0 * t, 2.0, 10.0, blocks=8)
+    assert drift["stderr"] > 10 * 5.0 / np.sqrt(n)  # a 16 N drift: block means spread 16/sqrt(12), 26 times

@@ -42,7 +42,7 @@ def probe_weights(offsets: np.ndarray, kernel: np.ndarray) -> np.ndarray:
 def _kernels(F, mat):
     V, M = vec_type(F), mat_type(F)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def energies(
         v: wp.array(dtype=V),
         rho: wp.array(dtype=F),
@@ -59,7 +59,7 @@ def _kernels(F, mat):
             wp.atomic_add(out, 0, wp.float64(F(0.5) * mass[i] * wp.dot(vi, vi)))
         wp.atomic_add(out, 1, wp.float64(mass[i] / rho[i] * mat.energy_density(sigma[i], mp)))
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def probes(
         x: wp.array(dtype=V),
         x0: wp.array(dtype=V),

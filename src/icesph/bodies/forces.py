@@ -35,7 +35,7 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True, fri
     _, pair_tensor = pair_terms(F, kernel_correction, artificial)
     contact_normal = contact_normal_func(F)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def body_impulse(
         tid_offset: int,
         x: wp.array(dtype=V),

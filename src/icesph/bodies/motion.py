@@ -20,7 +20,7 @@ __all__ = ["body_motion_kernel"]
 def body_motion_kernel(F):
     V = vec_type(F)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def body_motion(
         step: wp.array(dtype=wp.int32),
         dt: F,

@@ -26,7 +26,7 @@ def dummy_stress_kernel(dim: int, F):
     kern = cubic_spline(F)
     art = artificial_stress_func(dim, F)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def dummy_stress(
         tid_offset: int,
         x: wp.array(dtype=V),

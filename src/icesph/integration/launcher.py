@@ -134,15 +134,15 @@ class _CpuWorker:
         @wp.func_native(_SYNC_SOURCE["post"])
         def _post(counters: wp.array(dtype=wp.int64), slot: int): ...
 
-        @wp.kernel(module="unique")
+        @wp.kernel(module="unique", enable_backward=False)
         def wait_kernel(counters: wp.array(dtype=wp.int64), slot: int, mine: int, max_spins: wp.int64):
             _wait(counters, slot, mine, max_spins)
 
-        @wp.kernel(module="unique")
+        @wp.kernel(module="unique", enable_backward=False)
         def peek_kernel(counters: wp.array(dtype=wp.int64), max_spins: wp.int64):
             _peek(counters, max_spins)
 
-        @wp.kernel(module="unique")
+        @wp.kernel(module="unique", enable_backward=False)
         def post_kernel(counters: wp.array(dtype=wp.int64), slot: int):
             _post(counters, slot)
 

@@ -337,7 +337,7 @@ def drucker_prager_device(F):
 def _driver_kernels():
     dev = drucker_prager_device(wp.float64)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def return_map_kernel(sigma: wp.array(dtype=wp.mat33d), eps: wp.array(dtype=wp.float64), mp: dev.Params,
                           sigma_out: wp.array(dtype=wp.mat33d), eps_out: wp.array(dtype=wp.float64)):
         i = wp.tid()
@@ -345,7 +345,7 @@ def _driver_kernels():
         sigma_out[i] = s
         eps_out[i] = e
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def yield_kernel(sigma: wp.array(dtype=wp.mat33d), eps: wp.array(dtype=wp.float64), mp: dev.Params,
                      out: wp.array(dtype=wp.float64)):
         i = wp.tid()

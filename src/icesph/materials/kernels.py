@@ -29,7 +29,7 @@ def constitutive_kernel(dim: int, F, material_device, kernel_correction: bool = 
     shear_stiffness = material_device.shear_stiffness
     Params = material_device.Params
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def constitutive(
         tid_offset: int,
         sigma: wp.array(dtype=M),

@@ -46,14 +46,14 @@ def _kernels(dim: int, F):
         hz = wp.uint32(c[2]) * wp.uint32(83492791)
         return int((hx ^ hy ^ hz) & mask)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def reset_flag(
         # outputs
         rebuild: wp.array(dtype=wp.int32),
     ):
         rebuild[0] = 0
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def check_moved(
         x: wp.array(dtype=V),
         x_ref: wp.array(dtype=V),
@@ -66,7 +66,7 @@ def _kernels(dim: int, F):
         if not (wp.dot(d, d) <= half_skin_sq):
             rebuild[0] = 1
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def bin_particles(
         x: wp.array(dtype=V),
         inv_cell: F,
@@ -82,7 +82,7 @@ def _kernels(dim: int, F):
         keys[i] = hash_cell(cell_of(x[i], inv_cell), mask)
         values[i] = i
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def clear_table(
         rebuild: wp.array(dtype=wp.int32),
         # outputs
@@ -95,7 +95,7 @@ def _kernels(dim: int, F):
         cell_start[s] = _EMPTY
         cell_end[s] = _EMPTY
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def find_cell_ranges(
         keys: wp.array(dtype=wp.int32),
         n: int,
@@ -116,7 +116,7 @@ def _kernels(dim: int, F):
         if k == n - 1:
             cell_end[key] = n
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def collect_neighbors(
         tid_offset: int,
         x: wp.array(dtype=V),

@@ -57,7 +57,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
     contact_normal = contact_normal_func(F)
     water_acceleration = water_forces(F)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def momentum(
         tid_offset: int,
         x: wp.array(dtype=V),

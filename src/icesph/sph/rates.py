@@ -63,7 +63,7 @@ def midstep_kernel(F):
     V = vec_type(F)
     P = sph_params_type(F)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def midstep(
         tid_offset: int,
         x: wp.array(dtype=V),
@@ -98,7 +98,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
     contact_normal = contact_normal_func(F)
     use_sfdi = gradient == "sfdi"
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def rates(
         tid_offset: int,
         x: wp.array(dtype=V),

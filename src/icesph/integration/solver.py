@@ -44,7 +44,7 @@ from ..types import mat_type, vec_type
 from ..water.forces import Water, up_axis
 from .launcher import LaunchPlan
 
-__all__ = ["Solver", "SolverOptions", "stable_time_step"]
+__all__ = ["Solver", "SolverOptions", "stable_time_step", "step_kernels"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -94,6 +94,24 @@ def _default_max_neighbors(dim: int, h_over_dx: float) -> int:
     return int(math.ceil(1.6 * ideal / 8.0) * 8)
 
 
+def step_kernels(dim: int, F, options: SolverOptions, material, *, friction_on: bool) -> dict:
+    """The kernels a step of a model with ``dim``, scalar ``F``, ``options`` and ``material`` launches (the
+    neighbour list's come from :mod:`icesph.neighbors`), by name: the one place that picks the
+    specialisations, so that :class:`Solver` and the ahead-of-time CUDA build (tests/test_cuda_build.py)
+    agree. ``friction_on``: whether some body has Coulomb friction (compiled in only then: frictionless
+    models pay nothing for it)."""
+    artificial = options.stress_eps > 0.0
+    return {
+        "midstep": midstep_kernel(F),
+        "rates": rates_kernel(dim, F, options.velocity_gradient, options.kernel_correction, artificial),
+        "constitutive": constitutive_kernel(dim, F, material.device(F), options.kernel_correction),
+        "dummy_stress": dummy_stress_kernel(dim, F),
+        "momentum": momentum_kernel(F, options.kernel_correction, options.hourglass > 0.0, artificial, friction_on),
+        "body_motion": body_motion_kernel(F),
+        "body_impulse": body_impulse_kernel(F, options.kernel_correction, artificial, friction_on),
+    }
+
+
 class Solver:
     """Advance a :class:`~icesph.state.State` of ``model`` by fixed steps of ``dt``."""
 
@@ -140,17 +158,14 @@ class Solver:
             self.dry_top.fill_(1)
         self._scratch_step = wp.zeros(1, dtype=wp.int32, device=dev)
 
-        artificial = options.stress_eps > 0.0
-        self._midstep = midstep_kernel(F)
-        self._rates = rates_kernel(model.dim, F, options.velocity_gradient, options.kernel_correction, artificial)
-        self._constitutive = constitutive_kernel(model.dim, F, self._material_device, options.kernel_correction)
-        self._dummy = dummy_stress_kernel(model.dim, F)
-        # Coulomb friction is compiled in only where a body has it: frictionless models pay nothing for it
-        friction_on = any(b.friction > 0.0 for b in model.bodies)
-        self._momentum = momentum_kernel(F, options.kernel_correction, options.hourglass > 0.0, artificial,
-                                         friction_on)
-        self._body_motion = body_motion_kernel(F)
-        self._body_impulse = body_impulse_kernel(F, options.kernel_correction, artificial, friction_on)
+        k = step_kernels(model.dim, F, options, mat, friction_on=any(b.friction > 0.0 for b in model.bodies))
+        self._midstep = k["midstep"]
+        self._rates = k["rates"]
+        self._constitutive = k["constitutive"]
+        self._dummy = k["dummy_stress"]
+        self._momentum = k["momentum"]
+        self._body_motion = k["body_motion"]
+        self._body_impulse = k["body_impulse"]
         #: impulse of the ice on each body particle since the last reset [N s] (per metre in 2D)
         self.body_impulse = wp.zeros(max(1, n - model.solid_count), dtype=vec_type(F), device=dev)
         self._graphs: dict = {}

@@ -24,7 +24,7 @@ import warp as wp
 
 from ..types import vec_type
 
-__all__ = ["NeighborList"]
+__all__ = ["NeighborList", "neighbor_kernels"]
 
 _EMPTY = -1
 
@@ -232,3 +232,9 @@ class NeighborList:
         plan = LaunchPlan(self.device)
         self.add_to_plan(plan, x)
         plan.run()
+
+
+def neighbor_kernels(dim: int, F) -> dict:
+    """The kernels of a neighbour-list rebuild, by name (for the ahead-of-time CUDA build)."""
+    names = ("reset_flag", "check_moved", "bin_particles", "clear_table", "find_cell_ranges", "collect_neighbors")
+    return dict(zip(names, _kernels(dim, F)))

@@ -1,0 +1,106 @@
+"""Ahead-of-time CUDA builds of the kernels a run launches, on a machine without a GPU.
+
+Warp compiles a module for a given architecture without a device (``wp.compile_aot_module``: NVRTC to
+PTX, and to a cubin where asked), so a kernel that cannot build for CUDA shows on any machine. Every
+kernel here is its own module (the factories build them with ``module="unique"``), and a module's name
+carries the hash of its specialisation, so :func:`build_cuda` builds each distinct one once.
+
+The specialisations come from the shipped cases (:func:`case_specialisations`): each case file, with
+the options its solver would run with, in 2D and 3D and in both precisions, plus the settings that the
+shipped cases expose but leave off by default (:data:`VARIANTS`: Coulomb friction on the sloping
+structure, the paper's artificial stress). The 3D variants matter: today's shipped cases are 2D, and
+the rates, constitutive, dummy and neighbour kernels specialise on the dimension.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import warp as wp
+
+from ..types import scalar_type
+
+__all__ = ["Specialisation", "VARIANTS", "case_specialisations", "run_kernels", "build_cuda"]
+
+#: settings the shipped cases expose but leave off by default: case name -> --set overrides
+VARIANTS = {
+    "sloping-structure": [["setup.friction_coefficient=0.2"]],
+    "three-point-bending": [["numerics.artificial_stress_epsilon=0.3"]],
+}
+
+
+@dataclass(frozen=True)
+class Specialisation:
+    """What picks a run's kernels: dimension, precision, solver options, material, friction."""
+
+    label: str
+    dim: int
+    precision: str
+    options: object
+    material: object
+    friction_on: bool
+
+
+def run_kernels(spec: Specialisation) -> dict:
+    """Every kernel a run of ``spec`` launches on a device, by name: the step's
+    (:func:`icesph.integration.solver.step_kernels`), the neighbour list's and the diagnostics'."""
+    from ..diagnostics import _kernels as diagnostics_kernels
+    from ..neighbors import neighbor_kernels
+    from .solver import step_kernels
+
+    F = scalar_type(spec.precision)
+    kernels = dict(step_kernels(spec.dim, F, spec.options, spec.material, friction_on=spec.friction_on))
+    kernels.update(neighbor_kernels(spec.dim, F))
+    energies, probes = diagnostics_kernels(F, spec.material.device(F))
+    kernels.update(energies=energies, probes=probes)
+    return kernels
+
+
+def case_specialisations(dims=(2, 3), precisions=("float32", "float64")) -> list[Specialisation]:
+    """The specialisations of the shipped cases (their quick variants' models: the same kernels as the
+    full ones) and of :data:`VARIANTS`, in each of ``dims`` and ``precisions``."""
+    from ..bodies import add_bodies
+    from ..builder import ModelBuilder
+    from ..cases.registry import case_module, case_names
+    from ..config import load_case
+    from ..materials import material_from_config
+    from ..run import solver_options
+
+    specs = []
+    for name in case_names():
+        module = case_module(name)
+        for extra in [[]] + VARIANTS.get(name, []):
+            cfg = load_case(name, list(getattr(module, "QUICK", [])) + extra)
+            material = material_from_config(cfg.material)
+            builder = ModelBuilder(dim=cfg.case.dimension, spacing=cfg.numerics.spacing,
+                                   h_over_dx=cfg.numerics.h_over_dx, material=material)
+            module.build(cfg, builder)
+            add_bodies(builder, cfg.bodies)
+            friction_on = any(b.friction > 0.0 for b in builder.bodies)
+            options = solver_options(cfg)
+            label = name + "".join(f" {e}" for e in extra)
+            for dim in dims:
+                for precision in precisions:
+                    specs.append(Specialisation(f"{label} ({dim}D, {precision})", dim, precision, options,
+                                                material, friction_on))
+    return specs
+
+
+def build_cuda(kernels, archs=(80, 90), module_dir: str | Path | None = None, use_ptx: bool = False) -> dict:
+    """Build the modules of ``kernels`` (an iterable of Warp kernels) for each CUDA arch in ``archs``.
+
+    Each distinct module is built once per arch. Returns {module name: {arch: artifact path}}, with the
+    seconds spent under ``"_seconds"``. A module that does not compile raises (Warp's build error, which
+    names the module and quotes the compiler)."""
+    modules = {}
+    for k in kernels:
+        modules.setdefault(k.module.name, k.module)
+    out = {}
+    t0 = time.perf_counter()
+    for name, module in sorted(modules.items()):
+        paths = wp.compile_aot_module(module, arch=list(archs), module_dir=module_dir, use_ptx=use_ptx)
+        out[name] = dict(zip(archs, paths))
+    out["_seconds"] = time.perf_counter() - t0
+    return out

@@ -41,6 +41,7 @@ class Specialisation:
     options: object
     material: object
     friction_on: bool
+    h_over_dx: float = 1.3
 
 
 def run_kernels(spec: Specialisation) -> dict:
@@ -84,7 +85,7 @@ def case_specialisations(dims=(2, 3), precisions=("float32", "float64")) -> list
             for dim in dims:
                 for precision in precisions:
                     specs.append(Specialisation(f"{label} ({dim}D, {precision})", dim, precision, options,
-                                                material, friction_on))
+                                                material, friction_on, cfg.numerics.h_over_dx))
     return specs
 
 

@@ -1,0 +1,117 @@
+"""Device memory per particle of a 3D ice run (not a test), and CPU speed of the same run.
+
+The run: a block of Drucker-Prager ice (the sloping structure's material and numerics, in 3D: water,
+gravity, the face's Coulomb friction) resting on a frictional floor of dummy particles, as
+:mod:`icesph.integration.cuda_build` specialises it. Every Warp array that the model, the two states, the
+solver (neighbour list included) and the diagnostics hold is counted once (:func:`icesph.memory.device_arrays`),
+in float32 and float64, per particle (ice and floor together, as particle-steps count them). With ``--steps``
+it also times that many steps on the CPU (particle-steps/s).
+
+    python benchmarks/memory.py                  # writes benchmarks/results/memory.{md,json}
+    python benchmarks/memory.py --steps 30 --out /tmp/memory
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+
+def build(precision: str, side: int):
+    from icesph.builder import ModelBuilder, lattice_box
+    from icesph.diagnostics import Diagnostics
+    from icesph.integration import Solver, stable_time_step
+    from icesph.integration.cuda_build import case_specialisations
+    from icesph.state import Body
+
+    spec = next(s for s in case_specialisations(dims=(3,), precisions=(precision,))
+                if s.label.startswith("sloping-structure setup.friction_coefficient"))
+    dx = 1.0 / side
+    b = ModelBuilder(dim=3, spacing=dx, h_over_dx=spec.h_over_dx, material=spec.material)
+    x = lattice_box([0, 0, 0], [1, 1, 0.5], dx, 3)
+    b.add_solid(x)
+    floor = lattice_box([0, 0, -3 * dx], [1, 1, 0], dx, 3)
+    b.add_body(Body(name="floor", contact="coulomb", friction=0.2), floor, np.tile([0.0, 0.0, 1.0], (len(floor), 1)))
+    model, v0 = b.finalize(device="cpu", precision=precision)
+    dt = stable_time_step(model, spec.options.cfl)
+    solver = Solver(model, spec.options, dt)
+    state = solver.prime(model.state(v0), model.state())
+    spare = model.state()
+    diagnostics = Diagnostics(model, [], solver.body_impulse)
+    return spec, model, solver, state, spare, diagnostics
+
+
+def group(path: str) -> str:
+    if path.startswith("solver.neighbors"):
+        return "neighbour list"
+    if path.startswith(("state", "spare")):
+        return "states (two)"
+    if path.startswith("model"):
+        return "model"
+    if path.startswith("solver"):
+        return "solver work arrays"
+    return "diagnostics"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--side", type=int, default=30, help="particles along the block's side")
+    p.add_argument("--steps", type=int, default=0, help="CPU steps to time (0: none)")
+    p.add_argument("--out", help="output stem (default benchmarks/results/memory)")
+    args = p.parse_args()
+    from icesph._warp import init
+    from icesph.memory import device_arrays
+
+    init()
+    result = {}
+    for precision in ("float32", "float64"):
+        spec, model, solver, s, o, diag = build(precision, args.side)
+        arrays = device_arrays({"model": model, "solver": solver, "state": s, "spare": o, "diagnostics": diag})
+        n = model.particle_count
+        groups = defaultdict(float)
+        for k, v in arrays.items():
+            groups[group(k)] += v / n
+        row = {"particles": n, "solid": model.solid_count, "neighbor_width": solver.neighbors.max_neighbors,
+               "bytes_per_particle": sum(arrays.values()) / n, "groups": dict(groups),
+               "arrays": {k: v / n for k, v in sorted(arrays.items(), key=lambda kv: -kv[1])}}
+        if args.steps:
+            solver.step(s, o)
+            s, o = o, s
+            t0 = time.perf_counter()
+            for _ in range(args.steps):
+                solver.step(s, o)
+                s, o = o, s
+            row["cpu_particle_steps_per_second"] = n * args.steps / (time.perf_counter() - t0)
+            row["check"] = solver.check()
+        result[precision] = row
+        print(precision, {k: v for k, v in row.items() if k != "arrays"}, flush=True)
+    stem = Path(args.out) if args.out else Path(__file__).parent / "results" / "memory"
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    Path(f"{stem}.json").write_text(json.dumps({"case": spec.label, "rows": result}, indent=2) + "\n")
+    f32, f64 = result["float32"], result["float64"]
+    lines = [f"# Device memory per particle: a 3D ice block on a frictional floor ({f32['particles']} particles, "
+             f"{f32['solid']} of them ice; numerics of {spec.label.rsplit(' (', 1)[0]})", "",
+             "Written by `python benchmarks/memory.py`: every device array of the model, the two states, the "
+             "solver with its neighbour list and the diagnostics, counted once, divided by the particle count.", "",
+             "| | float32 [B/particle] | float64 [B/particle] |", "|---|---|---|"]
+    for g in sorted(set(f32["groups"]) | set(f64["groups"])):
+        lines.append(f"| {g} | {f32['groups'].get(g, 0):.0f} | {f64['groups'].get(g, 0):.0f} |")
+    lines.append(f"| **total** | **{f32['bytes_per_particle']:.0f}** | **{f64['bytes_per_particle']:.0f}** |")
+    lines += ["", f"Neighbour table width: {f32['neighbor_width']} entries per particle."]
+    if args.steps:
+        lines += ["", f"CPU, {args.steps} steps: {f32['cpu_particle_steps_per_second']:.3g} particle-steps/s in "
+                  f"float32, {f64['cpu_particle_steps_per_second']:.3g} in float64."]
+    lines += ["", "Largest arrays (float32, B/particle):", "", "| array | B/particle |", "|---|---|"]
+    for k, v in list(f32["arrays"].items())[:20]:
+        lines.append(f"| {k} | {v:.1f} |")
+    Path(f"{stem}.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

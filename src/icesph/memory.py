@@ -1,0 +1,50 @@
+"""Device memory of a run: every Warp array that its objects hold, found by walking their attributes.
+
+:func:`device_arrays` walks a model, its states and its solver (the neighbour list included) through their
+attributes, dataclass fields, lists, tuples and dicts, and lists each distinct allocation once (arrays that
+share memory are counted once), with the path it was first found by. ``benchmarks/memory.py`` reports the
+sum per particle.
+"""
+
+from __future__ import annotations
+
+import warp as wp
+
+__all__ = ["device_arrays", "device_bytes"]
+
+
+def device_arrays(roots: dict, max_depth: int = 4) -> dict[str, int]:
+    """{path: bytes} of the distinct Warp arrays reachable from ``roots`` ({name: object})."""
+    seen_obj: set[int] = set()
+    seen_ptr: set[int] = set()
+    out: dict[str, int] = {}
+
+    def visit(obj, path: str, depth: int):
+        if isinstance(obj, wp.array):
+            key = obj.ptr
+            if key is not None and key not in seen_ptr:
+                seen_ptr.add(key)
+                out[path] = int(obj.capacity if obj.capacity else obj.size * wp.types.type_size_in_bytes(obj.dtype))
+            return
+        if depth > max_depth or id(obj) in seen_obj or isinstance(obj, (str, bytes, int, float, type)):
+            return
+        seen_obj.add(id(obj))
+        if isinstance(obj, dict):
+            items = obj.items()
+        elif isinstance(obj, (list, tuple)):
+            items = enumerate(obj)
+        elif hasattr(obj, "__dict__"):
+            items = vars(obj).items()
+        else:
+            return
+        for k, v in items:
+            visit(v, f"{path}.{k}", depth + 1)
+
+    for name, obj in roots.items():
+        visit(obj, name, 0)
+    return out
+
+
+def device_bytes(roots: dict) -> int:
+    """Total bytes of :func:`device_arrays`."""
+    return sum(device_arrays(roots).values())

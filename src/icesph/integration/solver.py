@@ -44,7 +44,7 @@ from ..types import mat_type, vec_type
 from ..water.forces import Water, up_axis
 from .launcher import LaunchPlan
 
-__all__ = ["Solver", "SolverOptions", "stable_time_step", "step_kernels"]
+__all__ = ["Solver", "SolverOptions", "neighbor_capacity", "stable_time_step", "step_kernels"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -57,7 +57,7 @@ class SolverOptions:
     epsilon-bar (paper: 0.1); velocity_gradient: "sph" (the SPH gradient, kernel-corrected when
     kernel_correction is on: with the corrected Eq. 6 it forms the variationally consistent pair) or "sfdi"
     (paper Eq. 8); gravity [m/s^2];
-    max_neighbors: capacity of each particle's neighbour list (None: from h/dx and the dimension);
+    max_neighbors: capacity of each particle's neighbour list (None: from the model, :func:`neighbor_capacity`);
     kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix;
     neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step);
     water: the water the ice floats in (:class:`icesph.water.Water`; None: none), which needs gravity;
@@ -92,6 +92,26 @@ def _default_max_neighbors(dim: int, h_over_dx: float) -> int:
     r = 2.0 * h_over_dx
     ideal = math.pi * r * r if dim == 2 else 4.0 / 3.0 * math.pi * r**3
     return int(math.ceil(1.6 * ideal / 8.0) * 8)
+
+
+#: capacity of the neighbour lists over the most neighbours a particle has at the start: room for the
+#: compression and the contacts a run brings (ice compresses by well under 1%; pieces that meet stay at about
+#: the lattice's density); an overflow stops the run and says so (:meth:`Solver.check`)
+NEIGHBOR_MARGIN = 1.3
+
+
+def neighbor_capacity(model: Model, options: SolverOptions) -> int:
+    """Entries per particle of the neighbour table: ``options.max_neighbors`` if given, else the most
+    neighbours any particle of the model has at its reference positions times :data:`NEIGHBOR_MARGIN`,
+    rounded up to a multiple of 8, and at most the lattice estimate with its margin of 1.6 (the table is
+    the largest array of a run: 56% of its memory in 3D with the lattice estimate)."""
+    if options.max_neighbors:
+        return options.max_neighbors
+    h = model.smoothing_length
+    skin = options.neighbor_skin * h
+    cap = _default_max_neighbors(model.dim, (2.0 * h + skin) / (2.0 * model.spacing))
+    peak = NeighborList.peak_count(model.particle_x0, model.dim, model.scalar, 2.0 * h, skin)
+    return min(cap, int(math.ceil(NEIGHBOR_MARGIN * max(peak, 1) / 8.0) * 8))
 
 
 def step_kernels(dim: int, F, options: SolverOptions, material, *, friction_on: bool) -> dict:
@@ -132,24 +152,28 @@ class Solver:
         self.speed_limit = F(mat.p_wave_speed)
 
         skin = options.neighbor_skin * h
-        max_nbr = options.max_neighbors or _default_max_neighbors(model.dim, (2.0 * h + skin) / (2.0 * model.spacing))
+        max_nbr = neighbor_capacity(model, options)
         self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin)
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
         #: mid-step positions x^n + dt/2 v^{n+1/2}, formed at the start of each step (:mod:`icesph.sph.rates`)
         self.x_mid = wp.zeros(n, dtype=vec_type(F), device=dev)
         self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
-        self.art_stress = wp.zeros(n, dtype=mat_type(F), device=dev)
+        # arrays of a feature that is off hold one element: the kernels compile their reads out (wp.static) or
+        # skip them on the run's switch (p.stress_eps, p.hourglass), so only their argument slots remain
+        artificial, hourglass = options.stress_eps > 0.0, options.hourglass > 0.0
+        friction_on = any(b.friction > 0.0 for b in model.bodies)
+        self.art_stress = wp.zeros(n if artificial else 1, dtype=mat_type(F), device=dev)
         #: S = sigma B / rho^2 of every particle at the last force evaluation (:mod:`icesph.sph.pair`)
         self.stress_term = wp.zeros(n, dtype=mat_type(F), device=dev)
         #: the hourglass control's accumulated Laplacian of the unpredicted displacement [1/m] and each
         #: particle's shear stiffness [Pa]
-        self.hourglass = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
-        self.shear_stiffness = wp.zeros(n, dtype=F, device=dev)
-        self.shear_stiffness_near = wp.zeros(n, dtype=F, device=dev)
+        self.hourglass = wp.zeros(max(1, model.solid_count) if hourglass else 1, dtype=vec_type(F), device=dev)
+        self.shear_stiffness = wp.zeros(n if hourglass else 1, dtype=F, device=dev)
+        self.shear_stiffness_near = wp.zeros(n if hourglass else 1, dtype=F, device=dev)
         #: unit direction into the ice at a free surface of it, zero inside (rates pass)
         self.surface_dir = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
         #: -s_i u_t/|u_t| of each ice particle touching a body with Coulomb friction (:mod:`icesph.sph.momentum`)
-        self.friction = wp.zeros(max(1, model.solid_count), dtype=vec_type(F), device=dev)
+        self.friction = wp.zeros(max(1, model.solid_count) if friction_on else 1, dtype=vec_type(F), device=dev)
         self.unstable = wp.zeros(1, dtype=wp.int32, device=dev)
         #: 1 where an ice particle's top face, when it is the top of the ice, stays dry below the water level
         #: (:mod:`icesph.water.forces`); set by :meth:`set_dry_top`
@@ -158,7 +182,7 @@ class Solver:
             self.dry_top.fill_(1)
         self._scratch_step = wp.zeros(1, dtype=wp.int32, device=dev)
 
-        k = step_kernels(model.dim, F, options, mat, friction_on=any(b.friction > 0.0 for b in model.bodies))
+        k = step_kernels(model.dim, F, options, mat, friction_on=friction_on)
         self._midstep = k["midstep"]
         self._rates = k["rates"]
         self._constitutive = k["constitutive"]

@@ -133,6 +133,7 @@ def _kernels(dim: int, F):
         nbr_index: wp.array2d(dtype=wp.int32),
         overflow: wp.array(dtype=wp.int32),
         x_ref: wp.array(dtype=V),
+        peak: wp.array(dtype=wp.int32),
     ):
         i = wp.tid() + tid_offset
         if rebuild[0] == 0:
@@ -164,6 +165,7 @@ def _kernels(dim: int, F):
                                         if count < max_neighbors:
                                             nbr_index[i, count] = j
                                         count += 1
+        wp.atomic_max(peak, 0, count)
         if count > max_neighbors:
             overflow[0] = i + 1
             count = max_neighbors
@@ -202,6 +204,9 @@ class NeighborList:
         self.count = wp.zeros(n, dtype=wp.int32, device=device)
         self.index = wp.zeros((n, max_neighbors), dtype=wp.int32, device=device)
         self.overflow = wp.zeros(1, dtype=wp.int32, device=device)
+        #: the most neighbours any particle had at a build, before the list was cut to the capacity (on the
+        #: CPU, where a build runs on two threads, a diagnostic only: the two halves race on it)
+        self.peak = wp.zeros(1, dtype=wp.int32, device=device)
         self.rebuild = wp.zeros(1, dtype=wp.int32, device=device)
         V = vec_type(F)
         self.x_ref = wp.full(n, value=V(F(1.0e30), F(1.0e30), F(1.0e30)), dtype=V, device=device)
@@ -221,9 +226,22 @@ class NeighborList:
             collect, n,
             [x, self.sorted_index, self.cell_start, self.cell_end, self._inv_cell, self._reach_sq, self._mask,
              self.max_neighbors, self.rebuild],
-            [self.count, self.index, self.overflow, self.x_ref],
+            [self.count, self.index, self.overflow, self.x_ref, self.peak],
             offset=0,
         )
+
+    @classmethod
+    def peak_count(cls, x: wp.array, dim: int, F, radius: float, skin: float = 0.0) -> int:
+        """The most neighbours within ``radius + skin`` that any of the particles at ``x`` has, found with a
+        table of width one (4 bytes per particle) and one thread, so the count is exact."""
+        from ..integration.launcher import LaunchPlan
+
+        probe = cls(len(x), dim, F, radius, 1, x.device, skin=skin)
+        plan = LaunchPlan(x.device)
+        plan._split = False
+        probe.add_to_plan(plan, x)
+        plan.run()
+        return int(probe.peak.numpy()[0])
 
     def build(self, x: wp.array) -> None:
         """Rebuild (if needed) from positions ``x`` (n,) vec3, outside any plan."""

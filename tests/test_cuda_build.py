@@ -21,6 +21,8 @@ from icesph.types import DeviceFunctions, mat_type
 
 ARCHS = (80, 90)
 
+pytestmark = pytest.mark.skipif(not hasattr(wp, "compile_aot_module"), reason="Warp without ahead-of-time builds")
+
 
 def _build_dir() -> Path:
     d = os.environ.get("ICESPH_CUDA_BUILD_DIR") or Path(tempfile.gettempdir()) / f"icesph-cuda-build-{wp.config.version}"

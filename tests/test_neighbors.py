@@ -37,3 +37,18 @@ def test_overflow_is_reported(device):
     nl = NeighborList(n, 2, wp.float64, 0.1, 8, device)
     nl.build(wp.array(x, dtype=vec_type(wp.float64), device=device))
     assert nl.overflow.numpy()[0] > 0
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_peak_count_is_the_brute_force_maximum(dim, device):
+    # the neighbour table's width comes from this count (icesph.integration.solver.neighbor_capacity)
+    rng = np.random.default_rng(11 + dim)
+    n = 1200
+    x = np.zeros((n, 3))
+    x[:, :dim] = rng.uniform(-1.0, 1.0, size=(n, dim))
+    x[: n // 8, :dim] = rng.normal(-0.2, 0.03, size=(n // 8, dim))
+    radius, skin = 0.1, 0.02
+    d2 = np.sum((x[:, None, :] - x[None, :, :]) ** 2, axis=-1)
+    expected = int(np.max(np.sum(d2 < (radius + skin) ** 2, axis=1) - 1))
+    got = NeighborList.peak_count(wp.array(x, dtype=vec_type(wp.float64), device=device), dim, wp.float64, radius, skin)
+    assert got == expected

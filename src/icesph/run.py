@@ -55,7 +55,7 @@ def solver_options(cfg) -> SolverOptions:
         stress_eps=n.artificial_stress_epsilon, stress_n=n.artificial_stress_exponent, xsph_eps=n.xsph_epsilon,
         velocity_gradient=n.velocity_gradient, gravity=tuple(cfg.physics.gravity),
         kernel_correction=n.kernel_correction, neighbor_skin=n.neighbor_skin, water=water_from_config(cfg.water),
-        hourglass=n.hourglass, contact_normal=n.contact_normal,
+        hourglass=n.hourglass, contact_normal=n.contact_normal, max_neighbors=n.max_neighbors or None,
     )
 
 
@@ -198,7 +198,8 @@ class Simulation:
         return (
             f"neighbour list overflow at step {self.step_count} (t = {self.time:.6g} s): particle {i} at "
             f"x = ({x[i][0]:.6g}, {x[i][1]:.6g}, {x[i][2]:.6g}) m has more than "
-            f"{self.solver.neighbors.max_neighbors} neighbours within 2h: the particles have clumped."
+            f"{self.solver.neighbors.max_neighbors} neighbours within 2h: the particles have clumped (a wider list: "
+            f"numerics.max_neighbors)."
         )
 
 

@@ -200,6 +200,10 @@ class Numerics(Strict):
     artificial_stress_exponent: int = Field(4, ge=1, le=12, description="artificial stress exponent n [-]")
     xsph_epsilon: float = Field(0.1, ge=0, le=1.0, description="XSPH epsilon-bar [-], paper Eq. 7")
     neighbor_skin: float = Field(0.2, ge=0, le=1.0, description="Verlet skin of the neighbour list, fraction of h [-]")
+    max_neighbors: int = Field(
+        0, ge=0, le=4096,
+        description="entries per particle of the neighbour list [-] (0: 1.3 times the most any particle has at the start)",
+    )
     hourglass: float = Field(
         0.0, ge=0, le=10.0, description="hourglass control coefficient zeta [-] (0: off; see docs/design.md)"
     )

@@ -166,6 +166,11 @@ class Simulation:
         if missing:
             raise OutputError(f"the checkpoint lacks {', '.join(missing)}: it was written by an older icesph; "
                               f"run the case again instead of resuming it")
+        for name, arr in carried.items():
+            want = arr.numpy().shape
+            if tuple(arrays[name].shape) != want:  # e.g. a neighbour table of another width
+                raise OutputError(f"the checkpoint's {name} has the shape {tuple(arrays[name].shape)}, this icesph's "
+                                  f"{want}: it was written by another icesph; run the case again")
         for name in self.state.FIELDS:
             getattr(self.state, name).assign(arrays[f"state_{name}"])
         for name, arr in carried.items():

@@ -8,6 +8,7 @@ minutes on a 2-core machine, a rerun with nothing changed a tenth of a second.
 
 import os
 import platform
+import sys
 import tempfile
 from pathlib import Path
 
@@ -21,7 +22,8 @@ from icesph.types import DeviceFunctions, mat_type
 
 ARCHS = (80, 90)
 
-pytestmark = pytest.mark.skipif(not hasattr(wp, "compile_aot_module"), reason="Warp without ahead-of-time builds")
+pytestmark = pytest.mark.skipif(not hasattr(wp, "compile_aot_module") or sys.platform == "darwin",
+                                reason="a Warp without ahead-of-time builds, or without CUDA (macOS)")
 
 
 def _build_dir() -> Path:

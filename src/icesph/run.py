@@ -59,7 +59,7 @@ def solver_options(cfg) -> SolverOptions:
         stress_eps=n.artificial_stress_epsilon, stress_n=n.artificial_stress_exponent, xsph_eps=n.xsph_epsilon,
         velocity_gradient=n.velocity_gradient, gravity=tuple(cfg.physics.gravity),
         kernel_correction=n.kernel_correction, neighbor_skin=n.neighbor_skin, water=water_from_config(cfg.water),
-        hourglass=n.hourglass, contact_normal=n.contact_normal,
+        hourglass=n.hourglass, contact_normal=n.contact_normal, max_neighbors=n.max_neighbors or None,
     )
 
 
@@ -170,6 +170,11 @@ class Simulation:
         if missing:
             raise OutputError(f"the checkpoint lacks {', '.join(missing)}: it was written by an older icesph; "
                               f"run the case again instead of resuming it")
+        for name, arr in carried.items():
+            want = arr.numpy().shape
+            if tuple(arrays[name].shape) != want:  # e.g. a neighbour table of another width
+                raise OutputError(f"the checkpoint's {name} has the shape {tuple(arrays[name].shape)}, this icesph's "
+                                  f"{want}: it was written by another icesph; run the case again")
         for name in self.state.FIELDS:
             getattr(self.state, name).assign(arrays[f"state_{name}"])
         for name, arr in carried.items():
@@ -202,7 +207,8 @@ class Simulation:
         return (
             f"neighbour list overflow at step {self.step_count} (t = {self.time:.6g} s): particle {i} at "
             f"x = ({x[i][0]:.6g}, {x[i][1]:.6g}, {x[i][2]:.6g}) m has more than "
-            f"{self.solver.neighbors.max_neighbors} neighbours within 2h: the particles have clumped."
+            f"{self.solver.neighbors.max_neighbors} neighbours within 2h: the particles have clumped (a wider list: "
+            f"numerics.max_neighbors)."
         )
 
 

@@ -50,7 +50,7 @@ __all__ = ["Setup", "build", "check", "details", "postprocess", "QUICK", "resist
            "estimates"]
 
 #: the quick variant (tests): a small sheet at H/2, the bow's first 0.5 m of hull, 0.25 s of contact
-QUICK = ["setup.sheet_length=0.8", "setup.start_gap=0.06", "setup.sheet_width=1.2", "setup.hull_keep_length=0.5", "numerics.spacing=0.02",
+QUICK = ["setup.sheet_length=0.8", "setup.start_gap=0.08", "setup.sheet_width=1.2", "setup.hull_keep_length=0.5", "numerics.spacing=0.02",
          "time.end_time=0.25", "time.output_interval=0.005",
          "time.snapshot_interval=0.125"]
 

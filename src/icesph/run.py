@@ -125,6 +125,12 @@ class Simulation:
         self.spare = first
         self.diagnostics = Diagnostics(self.model, self.build.probes, self.solver.body_impulse, self.build.monitors)
         self.step_count = 0
+        #: steps between updates of the dry-top mask (0: the case has none): a simulated time of the case,
+        #: whatever the output interval
+        self.dry_every = 0
+        if self.build.dry_top is not None:
+            self.dry_every = max(1, int(round(self.build.dry_top_interval / self.dt)))
+            self.update_dry_top()
 
     @property
     def time(self) -> float:
@@ -134,7 +140,14 @@ class Simulation:
         for _ in range(steps):
             self.solver.step(self.state, self.spare)
             self.state, self.spare = self.spare, self.state
-        self.step_count += steps
+            self.step_count += 1
+            if self.dry_every and self.step_count % self.dry_every == 0:
+                self.update_dry_top()
+
+    def update_dry_top(self) -> None:
+        """Set the solver's dry-top mask from the case's rule at the current state."""
+        eps = self.state.particle_eps_p.numpy()[: self.model.solid_count]
+        self.solver.set_dry_top(self.build.dry_top(eps))
 
     def checkpoint_arrays(self) -> dict:
         """Everything that carries over between steps (see :mod:`icesph.io.checkpoint`)."""
@@ -321,8 +334,6 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     def record(snapshot: bool):
         row = {"time": sim.time, "step": sim.step_count, "dt": dt, **sim.diagnostics.sample(sim.state, sim.time)}
         ts.write(row)
-        if sim.build.dry_top is not None:
-            sim.solver.set_dry_top(sim.build.dry_top())
         if snapshot:
             arrays = sim.state.to_numpy()
             snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))

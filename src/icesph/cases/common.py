@@ -43,9 +43,11 @@ class CaseBuild:
     reference: Callable[[np.ndarray], dict[str, np.ndarray]] | None = None
     reference_label: str = "reference"
     monitors: list[Monitor] = field(default_factory=list)
-    #: optional: () -> bool mask over the solid of the particles whose top may stay dry (the intact sheet;
-    #: :mod:`icesph.water.forces`), called after each output sample (so a monitor may compute it)
-    dry_top: Callable[[], np.ndarray] | None = None
+    #: optional: eps_p (solid_count,) -> bool mask over the solid of the particles whose top may stay dry
+    #: (the intact sheet; :mod:`icesph.water.forces`), called every ``dry_top_interval`` of simulated time
+    #: [s] (a time the case's physics fixes, not the output interval, so the output does not change the run)
+    dry_top: Callable[[np.ndarray], np.ndarray] | None = None
+    dry_top_interval: float = 0.0
 
 
 @dataclass(frozen=True)

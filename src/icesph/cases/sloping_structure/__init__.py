@@ -12,7 +12,8 @@ Measured, written by the run:
 * the ice load on the structure, ``structure_fx``, ``structure_fy`` (Eq. 10): the horizontal load
   :math:`H = -f_x` (the ice pushes the structure back) and the vertical :math:`V = f_y`;
 * the water floods the broken pieces but not the intact sheet (``water.dry_top``,
-  :mod:`icesph.water.forces`): the mask follows the sheet found by the monitor at each output step;
+  :mod:`icesph.water.forces`): the mask follows the sheet found by the monitor every 5 ms of simulated
+  time, whatever the output interval;
 * the breaking events, from the accumulated plastic strain field by :class:`BreakingMonitor`: particles
   fully softened (:math:`c = c_R`) are cracked; the intact particles connected (lattice neighbours in the
   reference configuration) form pieces, the biggest in the far quarter of the sheet is the sheet (should
@@ -153,7 +154,7 @@ class BreakingMonitor(Monitor):
         self.x_of_i = x_edge + (np.arange(nx) + 0.5) * spacing
         self.softened = softened_strain
         self.min_piece = ny * ny
-        #: the particles of the intact sheet at the last sample (the ones whose top stays dry)
+        #: the particles of the intact sheet at the last :meth:`sheet_mask` (the ones whose top stays dry)
         self.sheet = np.ones(len(self.i), dtype=bool)
 
     def labels(self, eps_p: np.ndarray) -> np.ndarray:
@@ -176,14 +177,24 @@ class BreakingMonitor(Monitor):
             lab = new
         return np.where(intact, lab, -1)
 
-    def sample(self, arrays: dict) -> dict[str, float]:
-        lab = self.labels(arrays["eps_p"])
+    def _sheet(self, lab: np.ndarray) -> np.ndarray | None:
+        """The sheet on the (nx, ny) lattice: the biggest intact set in the far quarter (None: none left)."""
         far = lab[(3 * self.nx) // 4:]
         ids, counts = np.unique(far[far >= 0], return_counts=True)
-        if len(ids) == 0:
+        return None if len(ids) == 0 else lab == ids[np.argmax(counts)]
+
+    def sheet_mask(self, eps_p: np.ndarray) -> np.ndarray:
+        """The particles of the intact sheet (bool over the solid) at plastic strain ``eps_p``."""
+        sheet = self._sheet(self.labels(eps_p))
+        self.sheet = np.zeros(len(self.i), dtype=bool) if sheet is None else sheet[self.i, self.j]
+        return self.sheet
+
+    def sample(self, arrays: dict) -> dict[str, float]:
+        lab = self.labels(arrays["eps_p"])
+        sheet = self._sheet(lab)
+        if sheet is None:
             self.sheet = np.zeros(len(self.i), dtype=bool)
             return {"front_x0": float("nan"), "pieces": 0.0}
-        sheet = lab == ids[np.argmax(counts)]  # the sheet: the biggest intact set in the far quarter
         self.sheet = sheet[self.i, self.j]
         rows = sheet.any(axis=0)
         first = np.argmax(sheet, axis=0)  # the foremost sheet cell of each row
@@ -234,7 +245,11 @@ def build(cfg, builder) -> CaseBuild:
                           friction=mu), pts, shape_normals(poly, pts, dx, 2))
     mat = material_from_config(m)
     monitor = BreakingMonitor(x, dx, geo["x_edge"], bottom, geo["nx"], geo["ny"], mat.softened_strain)
-    return CaseBuild(monitors=[monitor], dry_top=lambda: monitor.sheet)
+    # the mask follows the sheet every 5 ms of simulated time: 1/40 of the time the structure takes to advance
+    # a spacing (dx / V = 0.22 s) and 1/75 of the heave period of a broken piece (2 pi sqrt(rho_i H /
+    # (rho_w g)) = 0.38 s), the time it takes a flooded piece to respond; it was the output interval (also
+    # 5 ms), so the shipped runs are unchanged, but now time.output_interval no longer changes the physics
+    return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005)
 
 
 # -- measurements ------------------------------------------------------------------------------------------

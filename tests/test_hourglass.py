@@ -85,6 +85,22 @@ def test_zigzag_velocity_is_resisted_by_the_kernel_laplacian(device):
     assert np.allclose(lam[inner, 1], expected[inner, 1], rtol=1e-9, atol=0), np.abs(lam[inner, 1] / expected[inner, 1] - 1).max()
 
 
+def test_control_acceleration_is_two_zeta_g_over_rho_times_the_accumulated_term(device):
+    # The acceleration the control adds is 2 zeta G Lambda / rho (module docstring of icesph.sph.momentum),
+    # checked on its own so that a wrong factor cannot hide inside zeta: inside the block the zig-zag has a
+    # zero velocity gradient, so no stress and (viscosity off) nothing else acts; a^{n+1} is that term alone,
+    # to round-off, with Lambda from the brute-force sum of the test above (checked there to 1e-9).
+    zeta = 1.7  # not the shipped 2, so that a hard-coded 2 fails
+    lam, x, v0, dt, model = _hourglass_after_one_step(device, _zigzag, zeta=zeta)
+    inner = _interior(x, 6 * DX)
+    n = model.solid_count
+    a = model.after.particle_a.numpy()[:n]
+    rho = model.after.particle_rho.numpy()[:n]
+    expect = 2.0 * zeta * ELASTIC.shear_modulus / rho[inner, None] * lam[inner]
+    assert np.allclose(a[inner], expect, rtol=1e-9, atol=1e-12 * np.abs(expect).max())
+    assert np.all(a[inner, 1] * v0[inner, 1] < 0)  # it acts, against the zig-zag
+
+
 @pytest.mark.parametrize("name,field", [
     ("rigid rotation", lambda x: np.stack([-0.3 * x[:, 1], 0.3 * x[:, 0], 0 * x[:, 0]], axis=1)),
     ("uniform strain rate", lambda x: np.stack([0.2 * x[:, 0] + 0.1 * x[:, 1], -0.05 * x[:, 1], 0 * x[:, 0]], axis=1)),

@@ -44,6 +44,9 @@ def test_plate_period_is_converged_and_near_theory(plate_runs):
     # leaves out shear and rotary inertia, which lengthen it by 0.85% at L/H = 10 (Timoshenko), and 1% is left
     # for the discretisation. Halving the spacing must change it by less than 0.5% (converged). Without the
     # hourglass control the periods are 22% and 16% long (docs/results/plate_convergence_vf0.005_hourglass0.md).
+    # zeta = 2 was chosen to make these two periods agree, so the 0.5% half cannot fail with the shipped zeta:
+    # the control's independent checks are the cantilever's free period against Timoshenko (below) and its
+    # acceleration 2 zeta G Lambda / rho (tests/test_hourglass.py).
     periods = {}
     for dx, (cfg, res) in plate_runs.items():
         periods[dx] = oscillation_period(res.series["time"], res.series["tip_y"])
@@ -132,7 +135,9 @@ def test_cantilever_reference_static_limit():
 @pytest.fixture(scope="module")
 def cantilever_runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("cant")
-    return {dx: _run("cantilever", tmp, [f"numerics.spacing={dx}"], tag=str(dx)) for dx in (0.05, 0.04)}
+    # to 1.6 s: three free periods after the load is released at 0.5 s
+    return {dx: _run("cantilever", tmp, [f"numerics.spacing={dx}", "time.end_time=1.6"], tag=str(dx))
+            for dx in (0.05, 0.04)}
 
 
 def _cantilever_error(cfg, res):
@@ -147,11 +152,32 @@ def _cantilever_error(cfg, res):
 
 def test_cantilever_is_close_to_timoshenko_even_when_coarse(cantilever_runs):
     # The L2 error (paper's Er_p) over the first two periods against the Timoshenko modal solution, at 4 and 5
-    # particles through the thickness: below 0.045, which a first period 0.6% off would already exceed (the
-    # phase error over two periods dominates Er_p). Without the hourglass control the error is 0.8 or more at
-    # these spacings (docs/results/cantilever_convergence_hourglass0.md).
+    # particles through the thickness: below 0.045. That bound is loose (a first period 1% off passes it, and
+    # Euler-Bernoulli theory itself scores 0.043 against Timoshenko): it catches a control that is off
+    # (0.8 or more without it, docs/results/cantilever_convergence_hourglass0.md); the period test below is
+    # the sharp one.
     e = {dx: _cantilever_error(*r) for dx, r in cantilever_runs.items()}
     assert all(v < 0.045 for v in e.values()), e
+
+
+def test_cantilever_free_period_is_timoshenkos(cantilever_runs):
+    # The free period after the load is released (zero crossings of the tip from 0.5 to 1.6 s, of the run
+    # and of the Timoshenko modal solution alike) within 0.8% of Timoshenko's at 4 and 5 particles through
+    # the thickness. Why 0.8%: Euler-Bernoulli theory's first period is 0.85% shorter than Timoshenko's
+    # for this beam (L/H = 10), so a bound must be tighter than that to tell the two theories apart; the
+    # plate's periods, which zeta = 2 was chosen on, do not enter. (The L2 test above cannot: 0.043 for
+    # Euler-Bernoulli.)
+    for dx, (cfg, res) in cantilever_runs.items():
+        s, m = cfg.setup, cfg.material
+        beam = dict(length=s.length, thickness=s.thickness, density=m.density, youngs_modulus=m.youngs_modulus,
+                    poisson_ratio=m.poisson_ratio)
+        t, y = res.series["time"], res.series["tip_y"]
+        free = t > s.load_duration
+        ref = timoshenko_tip_deflection(t, load=s.tip_load, duration=s.load_duration, **beam)
+        period = oscillation_period(t[free], y[free])
+        reference = oscillation_period(t[free], ref[free])
+        assert reference == pytest.approx(timoshenko_first_period(**beam), rel=2e-3)
+        assert abs(period / reference - 1.0) < 0.008, (dx, period / reference - 1.0)
 
 
 @pytest.mark.xfail(strict=True, reason="at 5 particles through the thickness the first period is 0.8% long, an "

@@ -1,6 +1,8 @@
 """Drucker-Prager return map through the public material-point driver (the solver's own device functions).
 
-References: de Souza Neto, Peric & Owen (2008), Box 8.9, and the closed-form strengths of the cone
+References: de Souza Neto, Peric & Owen (2008), Box 8.9; Mohr-Coulomb's closed forms, which the paper's (outer)
+cone meets on the compression meridian and the plane-strain cone in plane strain (the last three tests, which
+use no constant of the code's cone); and the closed-form strengths of the cone
 F = sqrt(J2) + eta p - xi c: uniaxial tension sigma_t = xi c / (1/sqrt(3) + eta/3), uniaxial compression
 sigma_c = xi c / (1/sqrt(3) - eta/3), pure shear tau = xi c, apex p = xi c / eta. The return is solved in
 closed form, so after it F vanishes to round-off: the tolerance 1e-9 relative to xi c0 leaves 1e6 times
@@ -166,3 +168,81 @@ def test_plane_strain_matching_is_bui_2008():
 def test_bad_parameters_raise_a_clear_error(bad, key):
     with pytest.raises(ValueError, match=key):
         DruckerPrager(**{**ICE, **bad})
+
+
+# -- the paper's cone against Mohr-Coulomb, with closed forms that do not use the code's cone constants ----
+def _mc_compression_meridian(b, c, phi):
+    """The Mohr-Coulomb failure stress a of diag(a, a, b), b < a (tension positive: two equal principal
+    stresses above the third, the triaxial-compression meridian, where the paper's outer cone touches the
+    Mohr-Coulomb corners): a - b = 2 c cos(phi) - (a + b) sin(phi)."""
+    return (2.0 * c * math.cos(phi) + b * (1.0 - math.sin(phi))) / (1.0 + math.sin(phi))
+
+
+def test_paper_cone_matches_mohr_coulomb_on_the_compression_meridian():
+    # Uniaxial compression 2 c cos(phi) / (1 - sin(phi)) (3.26 MPa for c = 0.58 MPa, phi = 36 deg), equibiaxial
+    # tension 2 c cos(phi) / (1 + sin(phi)) and confined compression, all Mohr-Coulomb closed forms: the stress
+    # just inside comes back unchanged, just outside it is returned (the driver, F = 0 to 1e-9 of c).
+    mat = DruckerPrager(**ICE)
+    c, phi = ICE["cohesion"], math.radians(ICE["friction_angle_deg"])
+    ucs = 2.0 * c * math.cos(phi) / (1.0 - math.sin(phi))
+    assert mat.strength_along(np.diag([0.0, 0.0, -1.0])) == pytest.approx(ucs, rel=1e-12)
+    ebt = 2.0 * c * math.cos(phi) / (1.0 + math.sin(phi))
+    assert mat.strength_along(np.diag([1.0, 1.0, 0.0])) == pytest.approx(ebt, rel=1e-12)
+    for b in (-ucs, -5.0e6, -2.0e6, -0.3e6, 0.0, 0.2 * ebt):
+        a = _mc_compression_meridian(b, c, phi)
+        on = np.diag([a, a, b])
+        f = mat.yield_function(np.stack([on, 0.999 * on + 0.001 * np.diag([b, b, b])]), np.zeros(2))
+        assert abs(f[0]) < 1e-9 * c, (b, f[0])
+        s, _ = mat.return_map(np.stack([(1 - 1e-9) * on, (1 + 1e-6) * on - 1e-6 * b * np.eye(3)]), np.zeros(2))
+        assert np.array_equal(s[0], (1 - 1e-9) * on)
+        assert not np.allclose(s[1], (1 + 1e-6) * on - 1e-6 * b * np.eye(3), rtol=1e-12, atol=0)
+    # and off that meridian the outer cone lies outside Mohr-Coulomb: in uniaxial tension it is stronger than
+    # MC's 2 c cos(phi) / (1 + sin(phi)), by (3 + 3 sin phi) / (3 + sin phi) = 1.27 at 36 deg
+    ut = mat.strength_along(np.diag([1.0, 0.0, 0.0]))
+    assert ut / ebt == pytest.approx((3 + 3 * math.sin(phi)) / (3 + math.sin(phi)), rel=1e-12)
+
+
+def test_paper_potential_flows_as_mohr_coulomb_with_the_dilatancy_angle():
+    # On the compression meridian the outer cone of psi is Mohr-Coulomb's potential at its corner, whose flow
+    # is (1 + sin psi) on each of the two equal principal directions and -2 (1 - sin psi) on the third. The
+    # plastic strain the return removes is the elastic compliance of the stress it takes off; its principal
+    # ratio eps_1 / eps_3 must be -(1 + sin psi) / (2 (1 - sin psi)) (-0.69 at psi = 12 deg; an associated
+    # flow, psi = phi, would give -1.42, a volume-preserving one -0.5).
+    mat = DruckerPrager(**ICE, dilatancy_angle_deg=12.0)
+    c, phi, psi = ICE["cohesion"], math.radians(36.0), math.radians(12.0)
+    for b in (-4.0e6, -1.0e6):
+        a = _mc_compression_meridian(b, c, phi)
+        trial = np.diag([a, a, b]) * 1.05
+        s, eps = mat.return_map(trial[None], np.zeros(1))
+        ds = trial - s[0]
+        p = np.trace(ds) / 3.0
+        de = (ds - p * np.eye(3)) / (2.0 * mat.shear_modulus) + p / (3.0 * mat.bulk_modulus) * np.eye(3)
+        assert abs(de[0, 1]) + abs(de[0, 2]) + abs(de[1, 2]) < 1e-15
+        assert de[0, 0] == pytest.approx(de[1, 1], rel=1e-9)
+        assert de[0, 0] / de[2, 2] == pytest.approx(-(1 + math.sin(psi)) / (2 * (1 - math.sin(psi))), rel=1e-9)
+        assert eps[0] > 0
+
+
+def test_plane_strain_cone_matches_mohr_coulomb_in_plane_strain():
+    # Bui et al. (2008): with associated flow the out-of-plane stress settles where the out-of-plane plastic
+    # strain vanishes, dF/dsigma_zz = 0; there the cone is Mohr-Coulomb in the plane,
+    # (s1 - s3) = 2 c cos(phi) - (s1 + s3) sin(phi). Found here by bisection on sigma_zz, for in-plane states
+    # on the Mohr-Coulomb envelope: F = 0 to 1e-9 of c.
+    mat = DruckerPrager(**ICE, matching="plane-strain")
+    c, phi = ICE["cohesion"], math.radians(ICE["friction_angle_deg"])
+    for s3 in (-6.0e6, -2.0e6, -0.5e6, 0.0):
+        s1 = (2.0 * c * math.cos(phi) + s3 * (1.0 - math.sin(phi))) / (1.0 + math.sin(phi))
+
+        def dfdz(z):
+            st = np.diag([s1, s3, z])
+            h = 1e-3 * c
+            f = mat.yield_function(np.stack([st + np.diag([0, 0, h]), st - np.diag([0, 0, h])]), np.zeros(2))
+            return (f[0] - f[1]) / (2 * h)
+
+        lo, hi = s3, s1
+        assert dfdz(lo) < 0 < dfdz(hi)
+        for _ in range(100):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if dfdz(mid) < 0 else (lo, mid)
+        f = mat.yield_function(np.diag([s1, s3, 0.5 * (lo + hi)])[None], np.zeros(1))[0]
+        assert abs(f) < 1e-9 * c, (s3, f / c)

@@ -247,17 +247,36 @@ def test_bending_first_yields_at_the_bottom_fibre_when_beam_theory_says(bending_
 
 
 def test_bending_snapshots_hold_the_material_state(bending_run):
-    # eps_p and the softened cohesion c = max(c_R, c0 - k eps_p) are written per particle.
-    from icesph.materials import material_from_config
-
+    # eps_p and the softened cohesion are written per particle. Checked against the case file's own numbers
+    # (c0 = 0.58 MPa, k = 2.5e8 Pa, c_R = 0), not the material object: c0 where nothing yielded, the slope k
+    # where it softens, c_R in the crack; and the snapshot's stress lies inside or on the cone of its own
+    # cohesion, the cone written here from Mohr-Coulomb's two closed forms on the compression meridian
+    # (uniaxial compression 2 c cos(phi) / (1 - sin(phi)), equibiaxial tension 2 c cos(phi) / (1 + sin(phi))),
+    # to 1e-6 of c0 (the snapshot is float64), with particles of the crack's rim on it.
     cfg, res = bending_run
-    mat = material_from_config(cfg.material)
+    m = cfg.material
+    c0, k, c_r, phi = m.cohesion, m.softening_modulus, m.residual_cohesion, math.radians(m.friction_angle_deg)
+    assert (c0, k, c_r) == (0.58e6, 2.5e8, 0.0)
     last = sorted((res.out_dir / "snapshots").glob("snap_*.h5"))[-1]
     with h5py.File(last) as f:
         eps, c, body = f["plastic_strain"][...], f["cohesion"][...], f["body"][...]
+        sig = f["stress"][...].reshape(-1, 3, 3)
     ice = body < 0
-    assert eps[ice].max() > mat.softened_strain  # the crack is in the snapshot
-    np.testing.assert_allclose(c, np.maximum(mat.residual_cohesion, mat.cohesion - mat.softening_modulus * eps))
+    assert eps[ice].max() > (c0 - c_r) / k  # the crack is in the snapshot
+    assert np.all(c[ice & (eps == 0)] == c0)
+    soft = ice & (eps > 0) & (c > c_r)
+    assert soft.sum() >= 1  # (4 in the quick run: the crack softens through quickly)
+    np.testing.assert_allclose((c0 - c[soft]) / eps[soft], k, rtol=1e-9)
+    assert np.all(c[ice & (eps >= (c0 - c_r) / k)] == c_r)
     assert np.all(eps[~ice] == 0)
+    # the cone sqrt(J2) + eta p = xi c through the two Mohr-Coulomb points (p, sqrt(J2)) = (-s_c/3, s_c/sqrt3)
+    # and (2 s_bt/3, s_bt/sqrt3) per unit cohesion
+    sc, sbt = 2 * math.cos(phi) / (1 - math.sin(phi)), 2 * math.cos(phi) / (1 + math.sin(phi))
+    eta, xi = np.linalg.solve([[-sc / 3, -1.0], [2 * sbt / 3, -1.0]], [-sc / math.sqrt(3), -sbt / math.sqrt(3)])
+    p = np.trace(sig, axis1=1, axis2=2) / 3
+    dev = sig - p[:, None, None] * np.eye(3)
+    f = np.sqrt(0.5 * np.einsum("nij,nij->n", dev, dev)) + eta * p - xi * c
+    assert f[ice].max() < 1e-6 * c0, f[ice].max() / c0
+    assert np.sum(ice & (eps > 0) & (np.abs(f) < 1e-6 * c0)) >= 1
     for name in ("load_fy", "support_left_fy", "support_right_fy", "load_uy"):
         assert name in res.series

@@ -223,27 +223,52 @@ def test_bending_breaks_at_midspan_into_two_pieces(bending_run):
 
 
 def test_bending_first_yields_at_the_bottom_fibre_when_beam_theory_says(bending_run):
-    # Beam theory: the bottom row of particles (dx/2 above the bottom fibre) reaches the material's
-    # plane-strain tensile strength sigma_t (from the material-point driver) when the flexural stress
-    # 3FS/(2bH^2) is sigma_t / (1 - dx/H). The first plastic strain must appear there, under the load, and
-    # at that flexural stress up to 20%: measured +1.7% at H/8 (+5.7% at H/16; +14% and +10% when the rollers
-    # pushed along the dummies' normals and the supports took a horizontal force of 0.3 and 0.2 of their
-    # reaction). A wrong cone
-    # (e.g. the Bui plane-strain matching, 23% weaker in plane-strain tension) or a failure that starts
-    # at a support misses it. The peak then lies above that stress (the crack must still grow).
+    # Beam theory: the bottom row of particles (dx/2 above the bottom fibre) reaches the paper's cone's
+    # plane-strain tensile strength sigma_t when the flexural stress 3FS/(2bH^2) is sigma_t / (1 - dx/H).
+    # sigma_t is computed here without the code's cone constants: the outer cone through Mohr-Coulomb's
+    # uniaxial compression 2c cos(phi)/(1 - sin(phi)) and equibiaxial tension 2c cos(phi)/(1 + sin(phi)),
+    # met along diag(1, 0, nu) (0.767 MPa). The first plastic strain must appear there, under the load, and at
+    # that flexural stress within 3% (it was 20%): the stress is sampled every 0.2 ms, 0.06% of it per sample,
+    # and the issue that asked for the bound measured a wrong cone missing by about 3%; the Bui plane-strain
+    # cone is 23% weaker, a failure starting at a support far off. Measured +1.7% at H/8 (+5.7% at H/16).
+    # The peak then lies above that stress (the crack must still grow), as the case's own check asks.
     from icesph.cases import three_point_bending as tpb
-    from icesph.materials import material_from_config
 
     cfg, res = bending_run
     s = res.series
     sigma = tpb.flexural_stress(s, cfg)
     dx, h = cfg.numerics.spacing, cfg.setup.thickness
-    expected = material_from_config(cfg.material).plane_strain_tensile_strength() / (1 - dx / h)
+    m = cfg.material
+    phi, c0, nu = math.radians(m.friction_angle_deg), m.cohesion, m.poisson_ratio
+    sc, sbt = 2 * math.cos(phi) / (1 - math.sin(phi)), 2 * math.cos(phi) / (1 + math.sin(phi))
+    eta, xi = np.linalg.solve([[-sc / 3, -1.0], [2 * sbt / 3, -1.0]], [-sc / math.sqrt(3), -sbt / math.sqrt(3)])
+    d = np.diag([1.0, 0.0, nu])
+    p = np.trace(d) / 3
+    sigma_t = xi * c0 / (math.sqrt(0.5 * np.sum((d - p * np.eye(3)) ** 2)) + eta * p)
+    assert sigma_t == pytest.approx(0.7667e6, rel=1e-3)
+    expected = sigma_t / (1 - dx / h)
     k = int(np.nonzero(s["eps_p_max"] > 0)[0][0])
     _, _, xc = tpb._geometry(cfg)
     assert abs(s["eps_p_max_x0"][k] - xc) <= 3 * dx and s["eps_p_max_y0"][k] < dx
-    assert abs(sigma[k] / expected - 1) <= 0.2, (sigma[k], expected)
+    assert abs(sigma[k] / expected - 1) <= 0.03, (sigma[k], expected)
     assert sigma.max() >= expected
+    checks = {c.name: c for c in tpb.check(res.out_dir, s, cfg)}
+    assert checks["peak flexural stress [Pa]"].passed, checks["peak flexural stress [Pa]"]
+
+
+def test_bending_quick_slope_is_where_it_was_measured(bending_run):
+    # The quick bend (H/8) is soft against Timoshenko, so the shipped check's 5% does not apply to it; its own
+    # slope over Timoshenko, 0.916 when this test was written (fitted between 20% and 80% of the peak load),
+    # must stay within 1.5%: the loading-rate study moves it by 0.2% between 0.005 and 0.02 m/s
+    # (docs/results/bending_rate.md; its 0.943 at 0.02 m/s predates the present code), and a stiffness error
+    # moves it far more (a factor two in 2G; the hourglass control switched on: 1.05 at zeta = 1,
+    # docs/results/bending_hourglass.md).
+    from icesph.cases import three_point_bending as tpb
+
+    cfg, res = bending_run
+    stiffness, _ = tpb.initial_stiffness(res.series, cfg)
+    ratio = stiffness * tpb.compliance(cfg)
+    assert abs(ratio / 0.916 - 1.0) < 0.015, ratio
 
 
 def test_bending_snapshots_hold_the_material_state(bending_run):

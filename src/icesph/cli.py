@@ -93,7 +93,7 @@ def _cmd_check(args) -> int:
     module = case_module(cfg.setup.kind)
     checks = module.check(out, series, cfg)
     print(format_checks(checks))
-    ok = all(c.passed for c in checks)
+    ok = all(c.passed or c.info for c in checks)
     print("PASS" if ok else "FAIL")
     if hasattr(module, "details"):  # figures a case reports beside its checks (not pass/fail)
         print()

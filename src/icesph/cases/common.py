@@ -58,6 +58,9 @@ class CheckResult:
     tolerance: str
     passed: bool
     unit: str = ""
+    #: context, not a pass: the row shows a reference the result cannot yet be held to (printed "info"; it
+    #: does not count towards the case's PASS)
+    info: bool = False
 
 
 def format_checks(results: list[CheckResult]) -> str:
@@ -65,6 +68,6 @@ def format_checks(results: list[CheckResult]) -> str:
     for r in results:
         lines.append(
             f"{r.name:<36} {r.measured:>14.6g} {r.reference:>14.6g}  {r.tolerance:<22} "
-            f"{'PASS' if r.passed else 'FAIL'}"
+            f"{'info' if r.info else 'PASS' if r.passed else 'FAIL'}"
         )
     return "\n".join(lines)

@@ -15,7 +15,9 @@ indentation at the three bearings). References:
   :math:`I = bH^3/12`, :math:`A = bH`, :math:`\kappa = 5/6`;
 * the material's plane-strain tensile strength from the material-point driver
   (:meth:`icesph.materials.DruckerPrager.plane_strain_tensile_strength`);
-* the measured flexural strength of sea ice (see ``FLEXURAL_STRENGTH_RANGE``).
+* the first-yield flexural stress :math:`\sigma_t/(1 - \Delta x/H)`, at which beam theory puts the bottom row
+  of particles at that strength: the peak must lie between it and ``PEAK_OVER_FIRST_YIELD`` times it;
+* as context only, the measured flexural strength of sea ice (see ``FLEXURAL_STRENGTH_RANGE``).
 """
 
 from __future__ import annotations
@@ -39,6 +41,15 @@ __all__ = ["Setup", "build", "check", "details", "postprocess", "QUICK", "FLEXUR
 #: Flexural strength of natural sea ice measured in beam tests [Pa]: Timco & O'Brien (1994) collect 939 tests,
 #: nearly all between 0.1 and 1.0 MPa; the Ji et al. (2011) beams lie inside that range.
 FLEXURAL_STRENGTH_RANGE = (0.1e6, 1.0e6)
+
+#: The largest peak flexural stress over the first-yield one, sigma_t / (1 - dx/H), that the check accepts [-].
+#: Why 1.25: after the bottom row yields the load still rises while the one-row softening band carries tension
+#: down its softening branch (k = 2.5e8 Pa: c falls to 0 over five times the elastic strain at failure) and the
+#: rows above load up to sigma_t; an elastic-perfectly-plastic rectangle of equal strengths would carry 1.5
+#: times its first-yield moment, a softening one less. Measured 1.11 at H/8 (quick) and 1.12 at H/16
+#: (docs/results/three-point-bending/check.txt: 919586 Pa over 817771 Pa); set with those figures known, so
+#: what it rules out is a strength off by a large factor (two: 2.2 or 0.55), not a few percent.
+PEAK_OVER_FIRST_YIELD = 1.25
 
 #: the quick variant: 8 particles through the thickness, loaded at a speed inside the rate-independent range
 QUICK = [
@@ -197,9 +208,17 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
     out.append(CheckResult("initial slope dF/d(delta) [N/m^2]", stiffness, theory, "within 5% (Timoshenko)",
                            abs(err) <= 0.05))
     sigma_peak = 3.0 * peak * cfg.setup.span / (2.0 * h * h)
+    # The peak against the strength this beam should show: beam theory puts the bottom row of particles (dx/2
+    # above the bottom fibre) at the material's plane-strain tensile strength when the flexural stress is
+    # sigma_t / (1 - dx/H); the peak lies above that (the crack must still grow through the softening band)
+    # by at most PEAK_OVER_FIRST_YIELD (see there). A strength off by a factor of two misses by 50% or more.
+    first_yield = mat.plane_strain_tensile_strength() / (1.0 - dx / h)
+    ratio = sigma_peak / first_yield
+    out.append(CheckResult("peak flexural stress [Pa]", sigma_peak, first_yield,
+                           f"1 to {PEAK_OVER_FIRST_YIELD:g} x sigma_t/(1-dx/H)", 1.0 <= ratio <= PEAK_OVER_FIRST_YIELD))
     lo, hi = FLEXURAL_STRENGTH_RANGE
-    out.append(CheckResult("peak flexural stress [Pa]", sigma_peak, mat.plane_strain_tensile_strength(),
-                           f"in {lo / 1e6:g}-{hi / 1e6:g} MPa (sea ice)", lo <= sigma_peak <= hi))
+    out.append(CheckResult("peak flexural stress, sea ice [Pa]", sigma_peak, 0.5 * (lo + hi),
+                           f"context: {lo / 1e6:g}-{hi / 1e6:g} MPa measured", True, info=True))
     eps_r = mat.softened_strain
     start = crack_start(series, cfg, eps_r)
     if start is None:

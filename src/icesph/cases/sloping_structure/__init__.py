@@ -31,7 +31,9 @@ References, printed by the check:
   characteristic length :math:`l_c = (Eh^3/(12(1-\nu^2)\rho_w g))^{1/4}`; elastic theory puts the largest
   moment of a floating semi-infinite beam under an edge load at
   :math:`\pi/(4\beta) = (\pi/\sqrt8)\,l_c = 1.11 l_c`, above 90% of it from 0.70 to 1.62 l_c
-  (:func:`elastic_band`; :mod:`.theory` runs the beam at the case's speed);
+  (:func:`elastic_band`); the check shows, as context and not as a pass, where :mod:`.theory` (the beam
+  at the case's speed and ramp, quasi-static) breaks it: 1.155 l_c for the shipped case (the first break
+  is not converged in the resolution, see :func:`check`);
 * the breaking term of Croasdale's 2D model (ISO 19906, A.8.2.4.4.2):
   :math:`H_B = 0.68\,\xi\,\sigma_f(\rho_w g h^5/E)^{1/4}`, :math:`\xi = (\sin\alpha + \mu\cos\alpha)/(\cos\alpha -
   \mu\sin\alpha)` with the face's ``friction_coefficient`` :math:`\mu` (Coulomb friction,
@@ -290,6 +292,19 @@ def cycle_loads(series, events) -> list[dict]:
     return out
 
 
+def _theory_first_break(cfg) -> float:
+    """Where the quasi-static beam theory (:mod:`.theory`) puts the first break at the case's parameters [l_c]."""
+    from .theory import first_break
+
+    s, m = cfg.setup, cfg.material
+    r = first_break(youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio, thickness=s.thickness,
+                    ice_density=m.density, water_density=cfg.water.density,
+                    flexural_strength=material_from_config(m).plane_strain_tensile_strength(),
+                    slope_angle_deg=s.slope_angle_deg, speed=s.speed, ramp_time=s.ramp_time,
+                    gravity=up_axis(cfg.physics.gravity)[1], variant="static")
+    return r["position_lc"]
+
+
 def check(run_dir, series, cfg) -> list[CheckResult]:
     lc = characteristic(cfg)
     events = breaking_events(series, cfg)
@@ -306,9 +321,14 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
         dist = events[0]["distance"]
         out.append(CheckResult("first crack from the face [m]", dist, ref,
                                "within 17% (paper's SPH: +17%)", abs(dist - ref) / ref < 0.174))
-    lo, hi = elastic_band()
-    out.append(CheckResult("first breaking length / l_c [-]", first / lc, math.pi / math.sqrt(8.0),
-                           f"{lo:.2f} to {hi:.2f} (moment > 90% of max)", lo <= first / lc <= hi))
+    # Beam theory's own first break at the case's speed and ramp (.theory, quasi-static: 1.155 l_c for the
+    # shipped case) as context, not as a pass: the resolution study moved the first break from 0.90 to 0.97
+    # to 1.22 l_c at H/4, H/6, H/8 (docs/results/sloping_first_break_gf0.86206.md), not converged, and the
+    # theory's own variants at this ramp span 1.155 (static) to 1.77 (the water's added mass) and 1.82 l_c
+    # (flooded top; docs/results/sloping_theory.md), so no tolerance about it can be justified yet.
+    theory_lc = _theory_first_break(cfg)
+    out.append(CheckResult("first breaking length / l_c [-]", first / lc, theory_lc,
+                           "context: beam theory (quasi-static)", True, info=True))
     out.append(CheckResult("breaking events [-]", len(events), 2, ">= 2 (breaking repeats)", len(events) >= 2))
     pieces = float(series["pieces"][-1])
     out.append(CheckResult("broken pieces at the end [-]", pieces, 2, ">= 2 (pieces pile up)", pieces >= 2))

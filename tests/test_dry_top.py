@@ -33,9 +33,9 @@ def _rotation(dim, tilt):
     return rz @ rx
 
 
-def _buoyancy(dim, tilt, push, dry_top=True, mask=None, device="cpu"):
+def _buoyancy(dim, tilt, push, dry_top=True, mask=None, device="cpu", gap_row=None):
     """(water force along up per area of the sheet [Pa], its sideways part, up) for a sheet whose columns
-    run along up, pushed down by ``push`` from its draft."""
+    run along up, pushed down by ``push`` from its draft; ``gap_row``: leave that row (0 = bottom) out."""
     n_side = 6 if dim == 2 else 4
     axis = 1 if dim == 2 else 2  # the lattice's vertical axis
     hi = [n_side * DX] * 3
@@ -43,6 +43,8 @@ def _buoyancy(dim, tilt, push, dry_top=True, mask=None, device="cpu"):
     if dim == 2:
         hi[2] = 0.0
     x = lattice_box([0, 0, 0], hi, DX, dim)
+    if gap_row is not None:
+        x = x[np.abs(x[:, axis] - (gap_row + 0.5) * DX) > 0.25 * DX]
     draft = H * RHO_I / RHO_W
     level = 0.37  # the water level along up [m]
     x[:, axis] += level - draft - push  # the bottom at level - draft - push
@@ -96,6 +98,19 @@ def test_flooded_top_stops_at_the_full_volume(dim, tilt):
         expect = RHO_W * G * min(H, draft + d)
         assert _buoyancy(dim, tilt, d, dry_top=False)[0] == pytest.approx(expect, rel=1e-9)
         assert _buoyancy(dim, tilt, d, mask=lambda x: np.zeros(len(x), bool))[0] == pytest.approx(expect, rel=1e-9)
+
+
+@pytest.mark.parametrize("dim,tilt", [(2, False), (3, True)])
+def test_a_piece_rafted_over_the_sheet_keeps_both_tops_dry(dim, tilt):
+    # Two layers with a one-spacing gap (a piece rafted over the sheet, the water between them): a particle is
+    # covered only by ice within one spacing above it, so the lower layer's top is a top too, and each layer
+    # gets the water on its own bottom: rho_w g (depth of the lower bottom + depth of the upper bottom) per
+    # area, to 1e-9. A particle counted as covered from two spacings up would lose the lower layer's dry top.
+    draft, d = H * RHO_I / RHO_W, 7.3 * DX
+    lower = draft + d  # depth of the bottom [m]
+    upper = lower - 3 * DX  # rows 0-1, gap at row 2, row 3
+    along = _buoyancy(dim, tilt, d, gap_row=2)[0]
+    assert along == pytest.approx(RHO_W * G * (lower + upper), rel=1e-9)
 
 
 def test_mask_floods_only_the_columns_it_leaves_out():

@@ -18,7 +18,8 @@ def test_sweep_in_two_shards_is_linear_in_the_load(tmp_path, capsys):
     # The floating beam (quick variant) at two line loads, one point per shard, as two jobs of an array
     # would run them. The collected table has each point's check; the beam and the Winkler foundation are
     # linear while the top stays dry (1 mm against a 4 mm freeboard), so the centre deflection must double
-    # with the load: within 0.5% (measured: 2e-4), and each point passes its check (5% of Hetenyi's w(0)).
+    # with the load: within 0.5% (measured: 2e-4), and each point's centre passes its check (within 5% of the
+    # Timoshenko beam on the foundation).
     out = tmp_path / "sweep"
     args = ["sweep", "floating-beam", "--quick", "--vary", "setup.line_load=2.17,4.34", "--out", str(out)]
     assert main(args + ["--shard", "0/2"]) == 0

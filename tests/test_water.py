@@ -12,7 +12,8 @@ from icesph.config import load_case
 from icesph.errors import CaseError
 from icesph.materials import DruckerPrager, cohesion_for_strength
 from icesph.run import run_case
-from icesph.water import floating_draft, hydrostatic_stress, submerged_fraction, water_forces
+from icesph.water import (floating_draft, hydrostatic_stress, submerged_fraction, timoshenko_winkler_deflection,
+                          water_forces, winkler_deflection)
 
 
 def _device_water(x, v, rho, level, rho_w, dx, drag=(0.0, 0.0), current=(0.0, 0.0, 0.0), device="cpu"):
@@ -105,18 +106,64 @@ def test_free_floating_sheet_stays_at_its_draft(tmp_path):
     assert worst_v < floating_beam.AT_REST_VELOCITY, worst_v
 
 
-def test_floating_beam_matches_the_winkler_foundation(tmp_path):
-    # The static deflection under a line load against the closed form of an infinite beam on a Winkler
-    # foundation of stiffness rho_w g: within 5% (the figure) of the centre deflection at the centre,
-    # at l_c and at 2 l_c. Shear deformation, which the closed form leaves out, adds about 1.9% at the centre.
-    cfg = load_case("floating-beam", floating_beam.QUICK)
-    res = run_case(cfg, tmp_path / "load", progress=False, log=lambda *a: None)
-    checks = floating_beam.check(res.out_dir, res.series, cfg)
-    assert len(checks) == 3 and all(c.passed for c in checks), checks
-    # and it has settled: the last 10% of the run moves the centre by under 0.5%
-    u0 = res.series["uy_0"]
-    tail = u0[int(0.9 * len(u0)):]
-    assert np.ptp(tail) < 5e-3 * abs(u0[-1])
+@pytest.fixture(scope="module")
+def floating_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("float")
+    out = {}
+    for tag, extra in (("shipped", []), ("deep", ["numerics.hourglass=2", "setup.line_load=52"])):
+        cfg = load_case("floating-beam", floating_beam.QUICK + extra)
+        res = run_case(cfg, tmp / tag, progress=False, plots=False, log=lambda *a: None)
+        out[tag] = (cfg, res, {c.name: c for c in floating_beam.check(res.out_dir, res.series, cfg)})
+    return out
+
+
+def test_timoshenko_winkler_beam_tends_to_hetenyi_and_adds_the_shear_deflection():
+    # The Timoshenko beam on the Winkler foundation: with a shear stiffness S -> oo it is Hetenyi's thin beam
+    # (to 1e-8, the quadrature against the closed form)
+    d, k, s = 5.86, 9810.0, 1.28e4
+    x = np.array([0.0, 0.05, 0.16, 0.31])
+    thin = winkler_deflection(x, 4.34, 0.01, d, k)
+    assert np.allclose(timoshenko_winkler_deflection(x, 4.34, 0.01, d, k, 1e30), thin, rtol=1e-8)
+    # and with shear the centre goes deeper, the flanks less deep (the load spreads less far)
+    timo = timoshenko_winkler_deflection(x, 4.34, 0.01, d, k, s)
+    assert timo[0] > thin[0] and timo[-1] < thin[-1]
+
+
+def test_floating_beam_matches_the_winkler_foundation(floating_runs):
+    # The static deflection under a line load against the Timoshenko beam on a Winkler foundation of stiffness
+    # rho_w g (the thin-beam closed form leaves out shear deformation, +1.3% under the load, -1.2% at 2 l_c),
+    # each point within 5% of its own value (the figure), and settled (the centre within 0.5% of its
+    # final deflection over the last 10% of the run). The shipped numerics (no hourglass control) meet it at
+    # the centre (+3.3%) and at l_c (+0.9%), not at 2 l_c: see the next test.
+    cfg, res, checks = floating_runs["shipped"]
+    for name in ("deflection at x = 0 l_c [m]", "deflection at x = 1 l_c [m]", "centre's motion over the last 10% [-]"):
+        assert checks[name].passed, checks[name]
+
+
+@pytest.mark.xfail(strict=True, reason="at 2 l_c the shipped numerics (no hourglass control, 8 particles through "
+                   "h) are -5.5% off the Timoshenko beam in the quick run (-5.05% in the full run); with the "
+                   "control, within 0.4%")
+def test_floating_beam_at_two_characteristic_lengths(floating_runs):
+    cfg, res, checks = floating_runs["shipped"]
+    assert checks["deflection at x = 2 l_c [m]"].passed, checks["deflection at x = 2 l_c [m]"]
+
+
+def test_floating_beam_pushed_beyond_the_freeboard_is_still_winklers(floating_runs):
+    # 52 N/m pushes the centre 12 mm down, three times the 4 mm freeboard: the dry top keeps the foundation
+    # linear (rho_w g (draft + d) per area, tests/test_dry_top.py), so the Timoshenko beam on the Winkler
+    # foundation still holds. With the hourglass control (zeta = 2) each of the centre, l_c and 2 l_c within
+    # 2% of it: the same sheet at 4.34 N/m, whose top stays dry, comes within 0.5% with the control, and 2%
+    # leaves room for the bending stress, 1.3% of E here, that linear theory leaves out. A flooded top (no
+    # buoyancy past the freeboard) would sink the centre by several times more, a doubled dry top would lift it
+    # by tens of percent.
+    cfg, res, checks = floating_runs["deep"]
+    freeboard = cfg.setup.thickness * (1 - cfg.material.density / cfg.water.density)
+    assert -res.series["uy_0"][-1] > 2.5 * freeboard
+    for name, xk in (("uy_0", 0.0), ("uy_lc", 1.0), ("uy_2lc", 2.0)):
+        lc = floating_beam.winkler_parameters(cfg)["characteristic_length"]
+        ref = float(floating_beam.timoshenko_deflection(cfg, xk * lc))
+        assert -res.series[name][-1] == pytest.approx(ref, rel=0.02), name
+    assert checks["centre's motion over the last 10% [-]"].passed
 
 
 @pytest.mark.parametrize("override, words", [

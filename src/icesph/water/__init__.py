@@ -7,8 +7,9 @@ and added mass are not modelled (as in the paper). :mod:`icesph.water.equilibriu
 floating draft with the hydrostatic stress state, so that it starts at rest.
 """
 
-from .equilibrium import floating_draft, hydrostatic_stress, winkler_deflection, characteristic_length
+from .equilibrium import (characteristic_length, floating_draft, hydrostatic_stress, timoshenko_winkler_deflection,
+                          winkler_deflection)
 from .forces import Water, submerged_fraction, water_forces
 
 __all__ = ["Water", "submerged_fraction", "water_forces", "floating_draft", "hydrostatic_stress",
-           "winkler_deflection", "characteristic_length"]
+           "winkler_deflection", "timoshenko_winkler_deflection", "characteristic_length"]

@@ -23,7 +23,8 @@ import math
 
 import numpy as np
 
-__all__ = ["floating_draft", "hydrostatic_stress", "characteristic_length", "winkler_deflection"]
+__all__ = ["floating_draft", "hydrostatic_stress", "characteristic_length", "winkler_deflection",
+           "timoshenko_winkler_deflection"]
 
 
 def floating_draft(thickness: float, ice_density: float, water_density: float) -> float:
@@ -79,3 +80,33 @@ def winkler_deflection(x, line_load: float, half_width: float, rigidity: float, 
     inside = q / (2.0 * foundation) * (2.0 - d(a - x) - d(a + x))
     outside = q / (2.0 * foundation) * (d(np.maximum(x - a, 0.0)) - d(x + a))
     return np.where(x <= a, inside, outside)
+
+
+def timoshenko_winkler_deflection(x, line_load: float, half_width: float, rigidity: float, foundation: float,
+                                  shear_stiffness: float) -> np.ndarray:
+    r"""Deflection (downward positive) [m] of an infinite Timoshenko beam on a Winkler foundation under the load
+    ``line_load`` [N/m] spread evenly over :math:`|x| \le a`: :func:`winkler_deflection` with the shear
+    deformation that thin-beam theory leaves out, ``shear_stiffness`` :math:`S = \kappa G h` [N/m].
+
+    The beam's energy :math:`\int [\tfrac D2 \psi'^2 + \tfrac S2 (w' - \psi)^2 + \tfrac k2 w^2 - q w]\,dx`,
+    minimised over the rotation :math:`\psi` mode by mode, leaves the stiffness
+    :math:`DS\xi^4/(D\xi^2 + S) + k` at wavenumber :math:`\xi`, so
+
+    .. math:: w(x) = \frac1\pi \int_0^\infty \frac{P \sin(\xi a)}{\xi a}\,
+              \frac{1 + D\xi^2/S}{D\xi^4 + (Dk/S)\xi^2 + k} \cos(\xi x)\, d\xi,
+
+    evaluated by quadrature (scipy's QAWO up to :math:`\Xi = 400/l_c`; what is left beyond is at most
+    :math:`P/(2\pi a S \Xi^2)`, 1e-6 of w for the floating-beam case). As :math:`S \to \infty` it is Hetenyi's
+    closed form (tests/test_water.py)."""
+    from scipy import integrate
+
+    a, P, D, k, S = float(half_width), float(line_load), float(rigidity), float(foundation), float(shear_stiffness)
+    lc = (D / k) ** 0.25
+
+    def f(xi):
+        load = 1.0 if xi == 0.0 else math.sin(xi * a) / (xi * a)
+        return P * load * (1.0 + D * xi * xi / S) / (D * xi**4 + D * k / S * xi * xi + k) / math.pi
+
+    xs = np.abs(np.atleast_1d(np.asarray(x, dtype=float)))
+    out = np.array([integrate.quad(f, 0.0, 400.0 / lc, weight="cos", wvar=xk, limit=5000)[0] for xk in xs])
+    return out.reshape(np.shape(x))

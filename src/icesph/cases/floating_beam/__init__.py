@@ -11,9 +11,10 @@ at rest.
 
 Why these numbers: E = 1 MPa gives :math:`l_c` = 0.156 m, so a 12 :math:`l_c` sheet (the ends' effect on
 the centre below 2%) costs 3000 particles at 8 through the thickness, and the wave speed allows a large
-time step. Thin-beam theory leaves out shear deformation, which adds about
-:math:`k l_c^2/(\kappa G h)` = 1.9% to the deflection under the load at :math:`h/l_c` = 0.26 (a stiffer
-sheet would cut that but cost more steps). P = 4.34 N/m gives a 1 mm deflection,
+time step. Thin-beam theory leaves out shear deformation, which at :math:`h/l_c` = 0.26 adds 1.3% to the
+deflection under the load and takes 1.2% off at 2 :math:`l_c` (a stiffer sheet would cut that but cost more
+steps): the check compares with the Timoshenko beam on the same foundation
+(:func:`icesph.water.timoshenko_winkler_deflection`), Hetenyi's thin beam beside it. P = 4.34 N/m gives a 1 mm deflection,
 a quarter of the freeboard, so the sheet's top stays dry and the foundation stays linear.
 """
 
@@ -28,11 +29,13 @@ from pydantic import Field
 from ...builder import lattice_box
 from ...config.base import Strict
 from ...errors import CaseError
-from ...water import characteristic_length, floating_draft, hydrostatic_stress, winkler_deflection
+from ...water import (characteristic_length, floating_draft, hydrostatic_stress, timoshenko_winkler_deflection,
+                      winkler_deflection)
 from ...water.forces import up_axis
 from ..common import CaseBuild, CheckResult, Probe
 
-__all__ = ["Setup", "build", "check", "QUICK", "AT_REST", "AT_REST_DISPLACEMENT", "AT_REST_VELOCITY", "reference_deflection", "winkler_parameters"]
+__all__ = ["Setup", "build", "check", "QUICK", "AT_REST", "AT_REST_DISPLACEMENT", "AT_REST_VELOCITY", "reference_deflection",
+           "timoshenko_deflection", "winkler_parameters", "DEFLECTION_TOLERANCE", "SETTLED"]
 
 #: the quick variant: the shipped resolution (at h/6 the centre deflects 7.5% too far, at h/8 4.8%), settled
 #: to 0.2% of its final deflection by t = 0.5 s
@@ -116,8 +119,31 @@ def build(cfg, builder) -> CaseBuild:
                      reference_label="static Winkler beam (Hetenyi)")
 
 
+def timoshenko_deflection(cfg, x) -> np.ndarray:
+    r"""The static deflection at x (downward positive) [m] of the Timoshenko beam on the Winkler foundation:
+    :func:`reference_deflection` with shear deformation, :math:`S = \kappa G h`, :math:`\kappa = 5/6`
+    (:func:`icesph.water.timoshenko_winkler_deflection`)."""
+    p = winkler_parameters(cfg)
+    m = cfg.material
+    _, h = _geometry(cfg)
+    shear = 5.0 / 6.0 * m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio)) * h
+    return timoshenko_winkler_deflection(x, cfg.setup.line_load, p["half_width"], p["rigidity"], p["foundation"],
+                                         shear)
+
+
+#: the check's tolerance on the deflection at each of x = 0, l_c, 2 l_c, relative to the Timoshenko beam's
+#: deflection at that point [-] (the 5% the floating beam was first asked to meet)
+DEFLECTION_TOLERANCE = 0.05
+#: settled: over the last 10% of the run the centre moves by at most this fraction of its final deflection [-]
+SETTLED = 5.0e-3
+
+
 def check(run_dir, series, cfg) -> list[CheckResult]:
-    """Static deflection at the centre and at l_c against the Winkler beam, within 5% of the centre's."""
+    """Static deflection at the centre, at l_c and at 2 l_c against the Timoshenko beam on the Winkler
+    foundation, each within 5% of its own value (the thin-beam closed form leaves out the shear deformation,
+    which adds 1.3% under the load and takes 1.2% off at 2 l_c for the shipped sheet; Hetenyi's figure is
+    shown beside it), and the run settled: the centre still within 0.5% of its final deflection over the last
+    10% of the run."""
     lc = winkler_parameters(cfg)["characteristic_length"]
     out = []
     if cfg.setup.line_load == 0:
@@ -125,11 +151,18 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
         out.append(CheckResult("max |u_y| of the free sheet [m]", worst, 0.0, f"<= {AT_REST_DISPLACEMENT:g}",
                                worst <= AT_REST_DISPLACEMENT))
         return out
-    w0 = float(reference_deflection(cfg, 0.0))
     for name, xk in (("uy_0", 0.0), ("uy_lc", lc), ("uy_2lc", 2.0 * lc)):
         measured = -float(series[name][-1])
-        ref = float(reference_deflection(cfg, xk))
-        err = abs(measured - ref) / w0
-        out.append(CheckResult(f"deflection at x = {xk / lc:.0f} l_c [m]", measured, ref, "within 5% of w(0)",
-                               err <= 0.05))
+        ref = float(timoshenko_deflection(cfg, xk))
+        err = abs(measured - ref) / ref
+        out.append(CheckResult(f"deflection at x = {xk / lc:.0f} l_c [m]", measured, ref,
+                               f"within {DEFLECTION_TOLERANCE:.0%} (Timoshenko)", err <= DEFLECTION_TOLERANCE))
+        hetenyi = float(reference_deflection(cfg, xk))
+        out.append(CheckResult(f"  thin-beam (Hetenyi) at {xk / lc:.0f} l_c [m]", measured, hetenyi, "context",
+                               True, info=True))
+    u0 = np.asarray(series["uy_0"], dtype=float)
+    tail = u0[int(0.9 * len(u0)):]
+    drift = float(np.ptp(tail) / abs(u0[-1])) if len(tail) and u0[-1] != 0 else float("nan")
+    out.append(CheckResult("centre's motion over the last 10% [-]", drift, 0.0, f"<= {SETTLED:g} of w(0) (settled)",
+                           drift <= SETTLED))
     return out

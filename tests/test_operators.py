@@ -101,3 +101,23 @@ def test_dummy_stress_interpolates_the_solid(device):
     assert reach.any() and (~reach).any()
     assert np.max(np.abs(out[reach] - sig)) < 1e-9 * 1e5
     assert np.all(out[~reach] == 0.0)
+
+
+def test_loads_share_one_time_window():
+    # The solver applies every load over one window: two loads with the same window add up (each spread over its
+    # own particles by mass); a second load with another window is refused, naming both, instead of silently
+    # moving the first load's window.
+    b = ModelBuilder(dim=2, spacing=0.01, h_over_dx=1.3, material=MAT)
+    x = lattice_box([0, 0, 0], [0.04, 0.02, 0], 0.01, 2)
+    b.add_solid(x)
+    left = x[:, 0] < 0.02
+    b.add_load(left, (0.0, -3.0, 0.0), (0.0, 0.5))
+    b.add_load(~left, (2.0, 0.0, 0.0), (0.0, 0.5))
+    with pytest.raises(ValueError, match=r"0.0 <= t <= 0.7 s, but the model's loads act over 0.0 <= t <= 0.5 s"):
+        b.add_load(left, (0.0, 1.0, 0.0), (0.0, 0.7))
+    model, _ = b.finalize(device="cpu")
+    assert model.load_window == (0.0, 0.5)
+    load = model.particle_load.numpy()
+    m = model.particle_mass.numpy()
+    assert np.sum(m[left] * load[left, 1]) == pytest.approx(-3.0) and np.sum(m[~left] * load[~left, 0]) == pytest.approx(2.0)
+    assert np.all(load[left, 0] == 0) and np.all(load[~left, 1] == 0)

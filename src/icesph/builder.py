@@ -115,7 +115,15 @@ class ModelBuilder:
 
     def add_load(self, selection: np.ndarray, force, window: tuple[float, float]) -> None:
         """Spread the total ``force`` [N] (per metre in 2D) over the solid particles ``selection`` (a boolean
-        mask or index array over the solid), acting for ``window[0] <= t <= window[1]``."""
+        mask or index array over the solid), acting for ``window[0] <= t <= window[1]``. Every load of a model
+        shares one window (the solver has one): a second load with another window is a ValueError, not a
+        silent change of the first one's."""
+        window = (float(window[0]), float(window[1]))
+        if self._loads and window != self.load_window:
+            raise ValueError(
+                f"a load acting over {window[0]!r} <= t <= {window[1]!r} s, but the model's loads act over "
+                f"{self.load_window[0]!r} <= t <= {self.load_window[1]!r} s: all loads share one time window"
+            )
         self._loads.append((np.asarray(selection), np.asarray(force, dtype=float)))
         self.load_window = window
 

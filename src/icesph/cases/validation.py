@@ -211,17 +211,31 @@ def winkler_convergence(spacings, out: Path, device: str) -> None:
         cfg = load_case("floating-beam", [f"numerics.spacing={dx}", "time.snapshot_interval=0.8"])
         with tempfile.TemporaryDirectory() as tmp:
             res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
-        checks = fb.check(res.out_dir, res.series, cfg)
-        w0 = checks[0].reference
-        rows.append([dx, round(cfg.setup.thickness / dx), res.summary["particles"]]
-                    + [v for c in checks for v in (c.measured, (c.measured - c.reference) / w0)]
-                    + [res.summary["wall_seconds"]])
+        row = [dx, round(cfg.setup.thickness / dx), res.summary["particles"]]
+        for k in range(3):
+            timo, thin = _winkler_point(res, cfg, k)
+            row += [thin.measured, (thin.measured - thin.reference) / thin.reference,
+                    (timo.measured - timo.reference) / timo.reference]
+        rows.append(row + [res.summary["wall_seconds"]])
+    p = fb.winkler_parameters(cfg)
     _write(out, "winkler_convergence",
-           ["dx [m]", "particles through h", "particles", "w(0) [m]", "error / w(0)", "w(l_c) [m]", "error / w(0)",
-            "w(2 l_c) [m]", "error / w(0)", "wall [s]"], rows,
-           "Floating beam (case floating-beam) under a 4.34 N/m line load, settled over 0.8 s, against the infinite "
-           "beam on a Winkler foundation k = rho_w g (Hetenyi), w(0) = 1.000 mm, l_c = 0.156 m. Shear deformation, "
-           "left out by the closed form, adds about 1.9% at the centre.")
+           ["dx [m]", "particles through h", "particles", "w(0) [m]", "error at 0, Hetenyi", "error at 0, Timoshenko",
+            "w(l_c) [m]", "error at l_c, Hetenyi", "error at l_c, Timoshenko", "w(2 l_c) [m]",
+            "error at 2 l_c, Hetenyi", "error at 2 l_c, Timoshenko", "wall [s]"], rows,
+           f"Floating beam (case floating-beam) under a {cfg.setup.line_load:g} N/m line load, settled over "
+           f"{cfg.time.end_time:g} s, against the infinite beam on a Winkler foundation k = rho_w g: Hetenyi's thin "
+           f"beam (w(0) = {float(fb.reference_deflection(cfg, 0.0)) * 1e3:.4g} mm, l_c = "
+           f"{p['characteristic_length']:.4g} m) and the Timoshenko beam (shear deformation included: w(0) = "
+           f"{float(fb.timoshenko_deflection(cfg, 0.0)) * 1e3:.4g} mm). Errors relative to each point's own "
+           "reference deflection.")
+
+
+def _winkler_point(res, cfg, k):
+    """(Timoshenko row, Hetenyi row) of the floating beam's check at point k (0: centre, 1: l_c, 2: 2 l_c)."""
+    from . import floating_beam as fb
+
+    checks = fb.check(res.out_dir, res.series, cfg)
+    return checks[2 * k], checks[2 * k + 1]
 
 
 def bending_fracture_energy(spacings, fracture_energy: float, speed: float, travel: float, out: Path,
@@ -275,17 +289,20 @@ def winkler_load(out: Path, device: str) -> None:
                                           f"numerics.hourglass={zeta}", "time.snapshot_interval=0.8"])
         with tempfile.TemporaryDirectory() as tmp:
             res = run_case(cfg, Path(tmp) / "r", device=device, progress=False, plots=False)
-        c = fb.check(res.out_dir, res.series, cfg)
         h = cfg.setup.thickness
         freeboard = h * (1.0 - rho / cfg.water.density)
-        rows.append([load, rho, freeboard, eps, zeta, c[0].measured, c[0].reference, c[0].measured / freeboard,
-                     (c[0].measured - c[0].reference) / c[0].reference,
-                     (c[2].measured - c[2].reference) / c[0].reference])
+        (t0, h0), (t2, h2) = _winkler_point(res, cfg, 0), _winkler_point(res, cfg, 2)
+        rows.append([load, rho, freeboard, eps, zeta, t0.measured, h0.reference, t0.reference,
+                     t0.measured / freeboard, (h0.measured - h0.reference) / h0.reference,
+                     (t0.measured - t0.reference) / t0.reference, (h2.measured - h2.reference) / h2.reference,
+                     (t2.measured - t2.reference) / t2.reference])
     _write(out, "winkler_load",
            ["line load [N/m]", "ice density [kg/m^3]", "freeboard [m]", "artificial stress eps", "hourglass zeta",
-            "w(0) [m]",
-            "Winkler w(0) [m]", "w(0) / freeboard", "error at 0 / w(0)", "error at 2 l_c / w(0)"], rows,
-           "Floating beam (case floating-beam, 8 particles through h, 0.8 s) at two loads. The large load pushes "
+            "w(0) [m]", "Hetenyi w(0) [m]", "Timoshenko w(0) [m]", "w(0) / freeboard", "error at 0, Hetenyi",
+            "error at 0, Timoshenko", "error at 2 l_c, Hetenyi", "error at 2 l_c, Timoshenko"], rows,
+           f"Floating beam (case floating-beam, {round(cfg.setup.thickness / cfg.numerics.spacing)} particles through "
+           f"h, {cfg.time.end_time:g} s) at two loads; errors relative to each point's own reference deflection "
+           "(Hetenyi's thin beam, or the Timoshenko beam with shear). The large load pushes "
            "the top under water (three times the freeboard) with rho_i = 900, not with rho_i = 500. The last two "
            "rows have the hourglass control on (numerics.hourglass = 2, as the elastic validation cases).")
 
@@ -351,13 +368,15 @@ def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = F
             c = cycles[k] if k < len(cycles) else {"mean": float("nan"), "peak": float("nan")}
             events_rows.append([name, k + 1, e["time"], e["length"], e["distance"], e["length"] / lc, c["mean"],
                                 c["peak"]])
-    mus = sorted({load_case(name, list(overrides)).setup.friction_coefficient for name in cases})
     _write(out, "sloping_structure" + tag,
            ["case", "E [Pa]", "tensile strength (driver) [Pa]", "cohesion [Pa]", "l_c [m]", "first breaking length [m]",
             "first crack from the face [m]", "model test [m]", "first / l_c", "breaking events", "pieces at the end",
             "mean cycle load H [N/m]", "first-cycle peak H [N/m]", "Croasdale H_B [N/m]", "mean / H_B", "wall [s]"], rows,
-           "Level ice against a downward sloping structure (paper Sec. 5.3), shipped cases as they are "
-           f"(slope 45 deg, dx = H/4, V = 0.045 m/s, face friction mu = {', '.join(f'{m:g}' for m in mus)}). "
+           "Level ice against a downward sloping structure (paper Sec. 5.3), shipped cases"
+           + (" with the settings below" if overrides else " as they are") + f" (slope {_values(cases, overrides, lambda c: c.setup.slope_angle_deg)} deg, "
+           f"dx = H/{_values(cases, overrides, lambda c: round(c.setup.thickness / c.numerics.spacing))}, "
+           f"V = {_values(cases, overrides, lambda c: c.setup.speed)} m/s, face friction mu = "
+           f"{_values(cases, overrides, lambda c: c.setup.friction_coefficient)}). "
            "Croasdale's 2D breaking term with the same mu. The first crack's distance from the face is measured "
            "where the face crosses the water level, at the time of the break."
            + (f" Set: {', '.join(overrides)}." if overrides else "") + " Runs kept in " + str(runs) + ".")
@@ -365,6 +384,12 @@ def sloping_structure(cases, out: Path, device: str, runs: Path, reuse: bool = F
            ["case", "event", "time [s]", "broken piece length [m]", "crack from the face [m]", "length / l_c",
             "mean H of the cycle before [N/m]", "peak H of the cycle before [N/m]"], events_rows,
            "Every breaking event of the runs above, with the load of the cycle that ends in it.")
+
+
+def _values(cases, overrides, key) -> str:
+    """The distinct values of ``key(cfg)`` over the cases with ``overrides``, for a table's note."""
+    vals = sorted({key(load_case(name, list(overrides))) for name in cases})
+    return ", ".join(f"{v:g}" for v in vals)
 
 
 def first_break(spacings, angles, out: Path, device: str, fracture_energy: float | None = None,
@@ -376,9 +401,11 @@ def first_break(spacings, angles, out: Path, device: str, fracture_energy: float
     zeta; ``drags``: the water's quadratic drag lambda_2 [1/m]; ``overrides``: more ``KEY=VALUE`` settings.
     ``tag`` is appended to the file name; each run goes to ``end_time`` [s]."""
     from ..config.loader import apply_overrides, parse_case, read_case_table
+    from ..materials import material_from_config
     from . import sloping_structure as ss
 
     rows = []
+    cfg = None
     for dx, angle, mu, drag in itertools.product(spacings, angles, frictions, drags):
         table, _ = read_case_table("sloping-structure")
         table = apply_overrides(table, list(overrides) + [
@@ -407,8 +434,11 @@ def first_break(spacings, angles, out: Path, device: str, fracture_energy: float
             "first break time [s]",
             "breaking length [m]", "crack from the face [m]", "length / l_c", "peak H before it [N/m]",
             "Croasdale H_B [N/m]", "wall [s]"], rows,
-           "First break of level ice against the downward sloping structure (E = 61 MPa, sigma_b = 53 kPa, "
-           f"H = 0.04 m, V = 0.045 m/s), run to {end_time:g} s. Model test: 0.253 m; the paper's SPH: 0.297 m; l_c = 0.437 m."
+           "First break of level ice against the downward sloping structure (E = "
+           f"{cfg.material.youngs_modulus / 1e6:g} MPa, sigma_b = "
+           f"{material_from_config(cfg.material).plane_strain_tensile_strength() / 1e3:.4g} kPa, "
+           f"H = {cfg.setup.thickness:g} m, V = {cfg.setup.speed:g} m/s), run to {end_time:g} s. Model test: 0.253 m; "
+           f"the paper's SPH: 0.297 m; l_c = {ss.characteristic(cfg):.4g} m."
            + (f" Softening from a fracture energy of {fracture_energy:g} J/m^2." if fracture_energy is not None else "")
            + (f" Hourglass control zeta = {hourglass:g}." if hourglass is not None else "")
            + (f" Set: {', '.join(overrides)}." if overrides else ""))

@@ -1,0 +1,185 @@
+"""Mutation check: does a plainly wrong physics term make at least one test fail? (Not part of the suite.)
+
+Each physics term of the step is mutated once or twice by hand (a sign flip or a factor of two) in a copy of
+``src/`` and ``tests/`` under a scratch folder, the test files that should notice are run there (stopping at
+the first failure), and the copy is restored. The table goes to ``docs/results/mutations.md``.
+
+    ICESPH_THREADS=1 .venv/bin/python tests/mutation_check.py [--only NAME ...] [--scratch DIR]
+
+A mutation "survives" when every listed test passes with it in place; the table says which test caught the
+others. Runtime: about a minute per mutation on one core (the kernels recompile).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+PAIRS = "tests/test_pair_terms.py"
+HOURGLASS = "tests/test_hourglass.py"
+DRY = "tests/test_dry_top.py"
+WATER = "tests/test_water.py"
+FRICTION = "tests/test_friction.py"
+DP = "tests/test_drucker_prager.py"
+ELASTIC = "tests/test_elastic_dynamics.py"
+
+#: (name, term, what, file, old, new, test files in the order they are run)
+MUTATIONS = [
+    ("continuity-sign", "continuity (Eq. 5)", "drho sums (v_j - v_i).grad W instead of (v_i - v_j).grad W",
+     "src/icesph/sph/rates.py", "drho += vol * wp.dot(-vji, gradw)", "drho += vol * wp.dot(vji, gradw)",
+     [PAIRS]),
+    ("continuity-x2", "continuity (Eq. 5)", "rho^{n+1} = rho + 2 dt rho drho",
+     "src/icesph/sph/rates.py", "rho_out[i] = rhoi + p.dt * rhoi * drho", "rho_out[i] = rhoi + F(2.0) * p.dt * rhoi * drho",
+     [PAIRS]),
+    ("xsph-sign", "XSPH (Eq. 7)", "x moves with v - eps sum V W (v_j - v_i)",
+     "src/icesph/sph/rates.py", "x_out[i] = xi + p.dt * (vi + p.xsph_eps * xsph)",
+     "x_out[i] = xi + p.dt * (vi - p.xsph_eps * xsph)", [PAIRS]),
+    ("xsph-x2", "XSPH (Eq. 7)", "the XSPH sum doubled",
+     "src/icesph/sph/rates.py", "xsph += vol * w * vji", "xsph += F(2.0) * vol * w * vji", [PAIRS]),
+    ("viscosity-sign", "artificial viscosity", "a += m_j Pi_ij grad W (pulls an approaching pair together)",
+     "src/icesph/sph/momentum.py", "acc -= (mass[j] * pi_ij) * gradw", "acc += (mass[j] * pi_ij) * gradw", [PAIRS]),
+    ("viscosity-x2", "artificial viscosity", "Pi_ij over (rho_i + rho_j) instead of their mean (a factor 1/2)",
+     "src/icesph/sph/momentum.py", "/ (F(0.5) * (rhoi + rhoj))", "/ (rhoi + rhoj)", [PAIRS]),
+    ("stress-sign", "stress divergence (Eq. 6)", "the pair force m_j T_ij grad W with its sign flipped",
+     "src/icesph/sph/momentum.py", "            fij = mass[j] * (t * gradw)\n",
+     "            fij = -mass[j] * (t * gradw)\n", [PAIRS]),
+    ("stress-x2", "stress divergence (Eq. 6)", "the pair force doubled",
+     "src/icesph/sph/momentum.py", "            fij = mass[j] * (t * gradw)\n",
+     "            fij = F(2.0) * mass[j] * (t * gradw)\n", [PAIRS]),
+    ("stress-neighbour-x2", "stress divergence (Eq. 6)", "T_ij = S_i + 2 S_j (the neighbour's term doubled)",
+     "src/icesph/sph/pair.py", "t = s_i + s[j]", "t = s_i + F(2.0) * s[j]", [PAIRS]),
+    ("hooke-x2", "stress rate (Hooke)", "2G doubled in the elastic stress rate",
+     "src/icesph/materials/objective.py", "rate = F(2.0) * shear_modulus", "rate = F(4.0) * shear_modulus",
+     [ELASTIC]),
+    ("hourglass-sign", "hourglass control", "a -= 2 zeta G Lambda / rho (an anti-spring)",
+     "src/icesph/sph/momentum.py", "acc += (F(2.0) * p.hourglass * gi / rhoi) * h_new",
+     "acc -= (F(2.0) * p.hourglass * gi / rhoi) * h_new", [HOURGLASS]),
+    ("hourglass-x2", "hourglass control", "4 zeta G Lambda / rho",
+     "src/icesph/sph/momentum.py", "acc += (F(2.0) * p.hourglass * gi / rhoi) * h_new",
+     "acc += (F(4.0) * p.hourglass * gi / rhoi) * h_new", [HOURGLASS]),
+    ("hourglass-rate-x2", "hourglass control", "the accumulated Lambda grows twice as fast",
+     "src/icesph/sph/momentum.py", "hg_rate += (share * mass[j] / rhoj * dwdr_r) * e",
+     "hg_rate += (F(2.0) * share * mass[j] / rhoj * dwdr_r) * e", [HOURGLASS]),
+    ("buoyancy-sign", "buoyancy (Eq. 11)", "buoyancy along -up",
+     "src/icesph/water/forces.py", "return ratio * (g_mag * up - drag)", "return ratio * (-g_mag * up - drag)",
+     [DRY, WATER]),
+    ("buoyancy-x2", "buoyancy (Eq. 11)", "twice the submerged volume's buoyancy (and drag)",
+     "src/icesph/water/forces.py", "ratio = s * rho_w / rho", "ratio = F(2.0) * s * rho_w / rho", [DRY, WATER]),
+    ("buoyancy-level", "buoyancy (Eq. 11)", "submerged fraction centred a whole spacing off (+1 instead of +1/2)",
+     "src/icesph/water/forces.py", "/ cell + F(0.5), F(0.0), F(1.0))", "/ cell + F(1.0), F(0.0), F(1.0))",
+     [DRY, WATER]),
+    ("drytop-sign", "dry top", "the dry top's missing water column pushes down",
+     "src/icesph/sph/momentum.py", "acc += (p.water_density * p.g_mag * sub * p.dry_area / mass[i]) * p.up",
+     "acc -= (p.water_density * p.g_mag * sub * p.dry_area / mass[i]) * p.up", [DRY]),
+    ("drytop-x2", "dry top", "the dry top's water column doubled",
+     "src/icesph/sph/momentum.py", "sub * p.dry_area / mass[i]", "F(2.0) * sub * p.dry_area / mass[i]", [DRY]),
+    ("drytop-covered", "dry top", "a particle counts as covered by an ice particle up to 2.5 spacings above",
+     "src/icesph/sph/momentum.py", "dz < F(1.5) * p.cell", "dz < F(2.5) * p.cell", [DRY]),
+    ("friction-sign", "Coulomb friction", "the friction pushes along the sliding",
+     "src/icesph/sph/momentum.py", "acc += mu_push * fric", "acc -= mu_push * fric", [FRICTION]),
+    ("friction-x2", "Coulomb friction", "twice mu f_n",
+     "src/icesph/sph/momentum.py", "acc += mu_push * fric", "acc += F(2.0) * mu_push * fric", [FRICTION]),
+    ("friction-reaction-sign", "Coulomb friction", "the body's reaction to the friction flipped",
+     "src/icesph/bodies/forces.py", "fij = fij + (q * mu) * friction[j]", "fij = fij - (q * mu) * friction[j]",
+     [FRICTION]),
+    ("return-sign", "return map (Drucker-Prager)", "the mean stress moved the wrong way on the cone return",
+     "src/icesph/materials/drucker_prager.py", "(p_tr - K * mp.eta_bar * dgamma) * eye",
+     "(p_tr + K * mp.eta_bar * dgamma) * eye", [DP]),
+    ("return-x2", "return map (Drucker-Prager)", "the consistency stiffness G + K eta eta_bar with 2G",
+     "src/icesph/materials/drucker_prager.py", "G + K * mp.eta * mp.eta_bar", "F(2.0) * G + K * mp.eta * mp.eta_bar",
+     [DP]),
+    ("return-deviator-sign", "return map (Drucker-Prager)", "the deviator scaled by 1 + G dgamma / sqrt(J2)",
+     "src/icesph/materials/drucker_prager.py", "scale = F(1.0) - G * dgamma / q_tr", "scale = F(1.0) + G * dgamma / q_tr",
+     [DP]),
+    ("softening-x2", "return map (Drucker-Prager)", "the cohesion softens twice as fast",
+     "src/icesph/materials/drucker_prager.py", "return wp.max(mp.residual, mp.cohesion - mp.softening * eps_p)",
+     "return wp.max(mp.residual, mp.cohesion - F(2.0) * mp.softening * eps_p)", [DP]),
+]
+
+
+def _copy(scratch: Path) -> None:
+    if scratch.exists():
+        shutil.rmtree(scratch)
+    scratch.mkdir(parents=True)
+    for name in ("src", "tests"):
+        shutil.copytree(ROOT / name, scratch / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    shutil.copy(ROOT / "pyproject.toml", scratch / "pyproject.toml")
+
+
+def _run(scratch: Path, tests: list[str], timeout: float) -> tuple[str, str]:
+    env = dict(os.environ, ICESPH_THREADS="1", PYTHONPATH=str(scratch / "src"))
+    cmd = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *tests]
+    try:
+        out = subprocess.run(cmd, cwd=scratch, env=env, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return "timeout", ""
+    text = out.stdout + out.stderr
+    failed = re.findall(r"^FAILED (\S+)", text, flags=re.M)
+    if out.returncode == 0:
+        return "survived", ""
+    if failed:
+        return "caught", failed[0].split(" - ")[0]
+    return f"error (rc {out.returncode})", text.strip().splitlines()[-1] if text.strip() else ""
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", nargs="*", help="names of the mutations to run (default: all)")
+    ap.add_argument("--scratch", type=Path, default=Path(os.environ.get("TMPDIR", "/tmp")) / "icesph-mutations")
+    ap.add_argument("--timeout", type=float, default=900.0)
+    args = ap.parse_args(argv)
+    todo = [m for m in MUTATIONS if not args.only or m[0] in args.only]
+    _copy(args.scratch)
+    probe = subprocess.run([sys.executable, "-c", "import icesph; print(icesph.__file__)"], cwd=args.scratch,
+                           env=dict(os.environ, PYTHONPATH=str(args.scratch / "src")), capture_output=True, text=True)
+    assert str(args.scratch) in probe.stdout, f"the copy is not the one imported: {probe.stdout} {probe.stderr}"
+    rows = []
+    for name, term, what, rel, old, new, tests in todo:
+        path = args.scratch / rel
+        clean = path.read_text()
+        assert clean.count(old) == 1, f"{name}: {old!r} occurs {clean.count(old)} times in {rel}"
+        path.write_text(clean.replace(old, new))
+        t0 = time.perf_counter()
+        try:
+            verdict, where = _run(args.scratch, tests, args.timeout)
+        finally:
+            path.write_text(clean)
+        wall = time.perf_counter() - t0
+        print(f"{name:24s} {verdict:10s} {where} ({wall:.0f} s)", flush=True)
+        rows.append((name, term, what, rel, " ".join(t.split("/")[-1] for t in tests), verdict, where, wall))
+    verdict, where = _run(args.scratch, sorted({t for m in todo for t in m[6]}), args.timeout)
+    lines = [
+        "Produced by `ICESPH_THREADS=1 .venv/bin/python tests/mutation_check.py`.",
+        "",
+        "Each physics term of the step mutated once at a time in a copy of the source (a sign flip or a factor of "
+        "two), the listed test files run with `pytest -x`, the copy restored. `caught` names the first test that "
+        "failed; `survived` means every listed test passed with the mutation in place.",
+        "",
+        "Unmutated copy, all the listed files: " + ("all pass" if verdict == "survived" else f"{verdict} {where}"),
+        "",
+        "| mutation | term | what | file | tests run | result | first failing test | wall [s] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name, term, what, rel, tests, v, w, wall in rows:
+        lines.append(f"| {name} | {term} | {what} | {rel} | {tests} | {v} | {w} | {wall:.0f} |")
+    survivors = [r[0] for r in rows if r[5] != "caught"]
+    lines += ["", f"Survivors: {', '.join(survivors) if survivors else 'none'}."]
+    if not args.only:
+        out = ROOT / "docs" / "results" / "mutations.md"
+        out.write_text("\n".join(lines) + "\n")
+        print(f"wrote {out}")
+    else:
+        print("\n".join(lines))
+    return 1 if survivors else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -44,6 +44,9 @@ def test_plate_period_is_converged_and_near_theory(plate_runs):
     # leaves out shear and rotary inertia, which lengthen it by 0.85% at L/H = 10 (Timoshenko), and 1% is left
     # for the discretisation. Halving the spacing must change it by less than 0.5% (converged). Without the
     # hourglass control the periods are 22% and 16% long (docs/results/plate_convergence_vf0.005_hourglass0.md).
+    # zeta = 2 was chosen to make these two periods agree, so the 0.5% half cannot fail with the shipped zeta:
+    # the control's independent checks are the cantilever's free period against Timoshenko (below) and its
+    # acceleration 2 zeta G Lambda / rho (tests/test_hourglass.py).
     periods = {}
     for dx, (cfg, res) in plate_runs.items():
         periods[dx] = oscillation_period(res.series["time"], res.series["tip_y"])
@@ -132,7 +135,9 @@ def test_cantilever_reference_static_limit():
 @pytest.fixture(scope="module")
 def cantilever_runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("cant")
-    return {dx: _run("cantilever", tmp, [f"numerics.spacing={dx}"], tag=str(dx)) for dx in (0.05, 0.04)}
+    # to 1.6 s: three free periods after the load is released at 0.5 s
+    return {dx: _run("cantilever", tmp, [f"numerics.spacing={dx}", "time.end_time=1.6"], tag=str(dx))
+            for dx in (0.05, 0.04)}
 
 
 def _cantilever_error(cfg, res):
@@ -147,11 +152,32 @@ def _cantilever_error(cfg, res):
 
 def test_cantilever_is_close_to_timoshenko_even_when_coarse(cantilever_runs):
     # The L2 error (paper's Er_p) over the first two periods against the Timoshenko modal solution, at 4 and 5
-    # particles through the thickness: below 0.045, which a first period 0.6% off would already exceed (the
-    # phase error over two periods dominates Er_p). Without the hourglass control the error is 0.8 or more at
-    # these spacings (docs/results/cantilever_convergence_hourglass0.md).
+    # particles through the thickness: below 0.045. That bound is loose (a first period 1% off passes it, and
+    # Euler-Bernoulli theory itself scores 0.043 against Timoshenko): it catches a control that is off
+    # (0.8 or more without it, docs/results/cantilever_convergence_hourglass0.md); the period test below is
+    # the sharp one.
     e = {dx: _cantilever_error(*r) for dx, r in cantilever_runs.items()}
     assert all(v < 0.045 for v in e.values()), e
+
+
+def test_cantilever_free_period_is_timoshenkos(cantilever_runs):
+    # The free period after the load is released (zero crossings of the tip from 0.5 to 1.6 s, of the run
+    # and of the Timoshenko modal solution alike) within 0.8% of Timoshenko's at 4 and 5 particles through
+    # the thickness. Why 0.8%: Euler-Bernoulli theory's first period is 0.85% shorter than Timoshenko's
+    # for this beam (L/H = 10), so a bound must be tighter than that to tell the two theories apart; the
+    # plate's periods, which zeta = 2 was chosen on, do not enter. (The L2 test above cannot: 0.043 for
+    # Euler-Bernoulli.)
+    for dx, (cfg, res) in cantilever_runs.items():
+        s, m = cfg.setup, cfg.material
+        beam = dict(length=s.length, thickness=s.thickness, density=m.density, youngs_modulus=m.youngs_modulus,
+                    poisson_ratio=m.poisson_ratio)
+        t, y = res.series["time"], res.series["tip_y"]
+        free = t > s.load_duration
+        ref = timoshenko_tip_deflection(t, load=s.tip_load, duration=s.load_duration, **beam)
+        period = oscillation_period(t[free], y[free])
+        reference = oscillation_period(t[free], ref[free])
+        assert reference == pytest.approx(timoshenko_first_period(**beam), rel=2e-3)
+        assert abs(period / reference - 1.0) < 0.008, (dx, period / reference - 1.0)
 
 
 @pytest.mark.xfail(strict=True, reason="at 5 particles through the thickness the first period is 0.8% long, an "
@@ -197,41 +223,85 @@ def test_bending_breaks_at_midspan_into_two_pieces(bending_run):
 
 
 def test_bending_first_yields_at_the_bottom_fibre_when_beam_theory_says(bending_run):
-    # Beam theory: the bottom row of particles (dx/2 above the bottom fibre) reaches the material's
-    # plane-strain tensile strength sigma_t (from the material-point driver) when the flexural stress
-    # 3FS/(2bH^2) is sigma_t / (1 - dx/H). The first plastic strain must appear there, under the load, and
-    # at that flexural stress up to 20%: measured +1.7% at H/8 (+5.7% at H/16; +14% and +10% when the rollers
-    # pushed along the dummies' normals and the supports took a horizontal force of 0.3 and 0.2 of their
-    # reaction). A wrong cone
-    # (e.g. the Bui plane-strain matching, 23% weaker in plane-strain tension) or a failure that starts
-    # at a support misses it. The peak then lies above that stress (the crack must still grow).
+    # Beam theory: the bottom row of particles (dx/2 above the bottom fibre) reaches the paper's cone's
+    # plane-strain tensile strength sigma_t when the flexural stress 3FS/(2bH^2) is sigma_t / (1 - dx/H).
+    # sigma_t is computed here without the code's cone constants: the outer cone through Mohr-Coulomb's
+    # uniaxial compression 2c cos(phi)/(1 - sin(phi)) and equibiaxial tension 2c cos(phi)/(1 + sin(phi)),
+    # met along diag(1, 0, nu) (0.767 MPa). The first plastic strain must appear there, under the load, and at
+    # that flexural stress within 3% (it was 20%): the stress is sampled every 0.2 ms, 0.06% of it per sample,
+    # and the issue that asked for the bound measured a wrong cone missing by about 3%; the Bui plane-strain
+    # cone is 23% weaker, a failure starting at a support far off. Measured +1.7% at H/8 (+5.7% at H/16).
+    # The peak then lies above that stress (the crack must still grow), as the case's own check asks.
     from icesph.cases import three_point_bending as tpb
-    from icesph.materials import material_from_config
 
     cfg, res = bending_run
     s = res.series
     sigma = tpb.flexural_stress(s, cfg)
     dx, h = cfg.numerics.spacing, cfg.setup.thickness
-    expected = material_from_config(cfg.material).plane_strain_tensile_strength() / (1 - dx / h)
+    m = cfg.material
+    phi, c0, nu = math.radians(m.friction_angle_deg), m.cohesion, m.poisson_ratio
+    sc, sbt = 2 * math.cos(phi) / (1 - math.sin(phi)), 2 * math.cos(phi) / (1 + math.sin(phi))
+    eta, xi = np.linalg.solve([[-sc / 3, -1.0], [2 * sbt / 3, -1.0]], [-sc / math.sqrt(3), -sbt / math.sqrt(3)])
+    d = np.diag([1.0, 0.0, nu])
+    p = np.trace(d) / 3
+    sigma_t = xi * c0 / (math.sqrt(0.5 * np.sum((d - p * np.eye(3)) ** 2)) + eta * p)
+    assert sigma_t == pytest.approx(0.7667e6, rel=1e-3)
+    expected = sigma_t / (1 - dx / h)
     k = int(np.nonzero(s["eps_p_max"] > 0)[0][0])
     _, _, xc = tpb._geometry(cfg)
     assert abs(s["eps_p_max_x0"][k] - xc) <= 3 * dx and s["eps_p_max_y0"][k] < dx
-    assert abs(sigma[k] / expected - 1) <= 0.2, (sigma[k], expected)
+    assert abs(sigma[k] / expected - 1) <= 0.03, (sigma[k], expected)
     assert sigma.max() >= expected
+    checks = {c.name: c for c in tpb.check(res.out_dir, s, cfg)}
+    assert checks["peak flexural stress [Pa]"].passed, checks["peak flexural stress [Pa]"]
+
+
+def test_bending_quick_slope_is_where_it_was_measured(bending_run):
+    # The quick bend (H/8) is soft against Timoshenko, so the shipped check's 5% does not apply to it; its own
+    # slope over Timoshenko, 0.916 when this test was written (fitted between 20% and 80% of the peak load),
+    # must stay within 1.5%: the loading-rate study moves it by 0.2% between 0.005 and 0.02 m/s
+    # (docs/results/bending_rate.md; its 0.943 at 0.02 m/s predates the present code), and a stiffness error
+    # moves it far more (a factor two in 2G; the hourglass control switched on: 1.05 at zeta = 1,
+    # docs/results/bending_hourglass.md).
+    from icesph.cases import three_point_bending as tpb
+
+    cfg, res = bending_run
+    stiffness, _ = tpb.initial_stiffness(res.series, cfg)
+    ratio = stiffness * tpb.compliance(cfg)
+    assert abs(ratio / 0.916 - 1.0) < 0.015, ratio
 
 
 def test_bending_snapshots_hold_the_material_state(bending_run):
-    # eps_p and the softened cohesion c = max(c_R, c0 - k eps_p) are written per particle.
-    from icesph.materials import material_from_config
-
+    # eps_p and the softened cohesion are written per particle. Checked against the case file's own numbers
+    # (c0 = 0.58 MPa, k = 2.5e8 Pa, c_R = 0), not the material object: c0 where nothing yielded, the slope k
+    # where it softens, c_R in the crack; and the snapshot's stress lies inside or on the cone of its own
+    # cohesion, the cone written here from Mohr-Coulomb's two closed forms on the compression meridian
+    # (uniaxial compression 2 c cos(phi) / (1 - sin(phi)), equibiaxial tension 2 c cos(phi) / (1 + sin(phi))),
+    # to 1e-6 of c0 (the snapshot is float64), with particles of the crack's rim on it.
     cfg, res = bending_run
-    mat = material_from_config(cfg.material)
+    m = cfg.material
+    c0, k, c_r, phi = m.cohesion, m.softening_modulus, m.residual_cohesion, math.radians(m.friction_angle_deg)
+    assert (c0, k, c_r) == (0.58e6, 2.5e8, 0.0)
     last = sorted((res.out_dir / "snapshots").glob("snap_*.h5"))[-1]
     with h5py.File(last) as f:
         eps, c, body = f["plastic_strain"][...], f["cohesion"][...], f["body"][...]
+        sig = f["stress"][...].reshape(-1, 3, 3)
     ice = body < 0
-    assert eps[ice].max() > mat.softened_strain  # the crack is in the snapshot
-    np.testing.assert_allclose(c, np.maximum(mat.residual_cohesion, mat.cohesion - mat.softening_modulus * eps))
+    assert eps[ice].max() > (c0 - c_r) / k  # the crack is in the snapshot
+    assert np.all(c[ice & (eps == 0)] == c0)
+    soft = ice & (eps > 0) & (c > c_r)
+    assert soft.sum() >= 1  # (4 in the quick run: the crack softens through quickly)
+    np.testing.assert_allclose((c0 - c[soft]) / eps[soft], k, rtol=1e-9)
+    assert np.all(c[ice & (eps >= (c0 - c_r) / k)] == c_r)
     assert np.all(eps[~ice] == 0)
+    # the cone sqrt(J2) + eta p = xi c through the two Mohr-Coulomb points (p, sqrt(J2)) = (-s_c/3, s_c/sqrt3)
+    # and (2 s_bt/3, s_bt/sqrt3) per unit cohesion
+    sc, sbt = 2 * math.cos(phi) / (1 - math.sin(phi)), 2 * math.cos(phi) / (1 + math.sin(phi))
+    eta, xi = np.linalg.solve([[-sc / 3, -1.0], [2 * sbt / 3, -1.0]], [-sc / math.sqrt(3), -sbt / math.sqrt(3)])
+    p = np.trace(sig, axis1=1, axis2=2) / 3
+    dev = sig - p[:, None, None] * np.eye(3)
+    f = np.sqrt(0.5 * np.einsum("nij,nij->n", dev, dev)) + eta * p - xi * c
+    assert f[ice].max() < 1e-6 * c0, f[ice].max() / c0
+    assert np.sum(ice & (eps > 0) & (np.abs(f) < 1e-6 * c0)) >= 1
     for name in ("load_fy", "support_left_fy", "support_right_fy", "load_uy"):
         assert name in res.series

@@ -43,9 +43,11 @@ class CaseBuild:
     reference: Callable[[np.ndarray], dict[str, np.ndarray]] | None = None
     reference_label: str = "reference"
     monitors: list[Monitor] = field(default_factory=list)
-    #: optional: () -> bool mask over the solid of the particles whose top may stay dry (the intact sheet;
-    #: :mod:`icesph.water.forces`), called after each output sample (so a monitor may compute it)
-    dry_top: Callable[[], np.ndarray] | None = None
+    #: optional: eps_p (solid_count,) -> bool mask over the solid of the particles whose top may stay dry
+    #: (the intact sheet; :mod:`icesph.water.forces`), called every ``dry_top_interval`` of simulated time
+    #: [s] (a time the case's physics fixes, not the output interval, so the output does not change the run)
+    dry_top: Callable[[np.ndarray], np.ndarray] | None = None
+    dry_top_interval: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -56,6 +58,9 @@ class CheckResult:
     tolerance: str
     passed: bool
     unit: str = ""
+    #: context, not a pass: the row shows a reference the result cannot yet be held to (printed "info"; it
+    #: does not count towards the case's PASS)
+    info: bool = False
 
 
 def format_checks(results: list[CheckResult]) -> str:
@@ -63,6 +68,6 @@ def format_checks(results: list[CheckResult]) -> str:
     for r in results:
         lines.append(
             f"{r.name:<36} {r.measured:>14.6g} {r.reference:>14.6g}  {r.tolerance:<22} "
-            f"{'PASS' if r.passed else 'FAIL'}"
+            f"{'info' if r.info else 'PASS' if r.passed else 'FAIL'}"
         )
     return "\n".join(lines)

@@ -12,7 +12,8 @@ Measured, written by the run:
 * the ice load on the structure, ``structure_fx``, ``structure_fy`` (Eq. 10): the horizontal load
   :math:`H = -f_x` (the ice pushes the structure back) and the vertical :math:`V = f_y`;
 * the water floods the broken pieces but not the intact sheet (``water.dry_top``,
-  :mod:`icesph.water.forces`): the mask follows the sheet found by the monitor at each output step;
+  :mod:`icesph.water.forces`): the mask follows the sheet found by the monitor every 5 ms of simulated
+  time, whatever the output interval;
 * the breaking events, from the accumulated plastic strain field by :class:`BreakingMonitor`: particles
   fully softened (:math:`c = c_R`) are cracked; the intact particles connected (lattice neighbours in the
   reference configuration) form pieces, the biggest in the far quarter of the sheet is the sheet (should
@@ -30,7 +31,9 @@ References, printed by the check:
   characteristic length :math:`l_c = (Eh^3/(12(1-\nu^2)\rho_w g))^{1/4}`; elastic theory puts the largest
   moment of a floating semi-infinite beam under an edge load at
   :math:`\pi/(4\beta) = (\pi/\sqrt8)\,l_c = 1.11 l_c`, above 90% of it from 0.70 to 1.62 l_c
-  (:func:`elastic_band`; :mod:`.theory` runs the beam at the case's speed);
+  (:func:`elastic_band`); the check shows, as context and not as a pass, where :mod:`.theory` (the beam
+  at the case's speed and ramp, quasi-static) breaks it: 1.155 l_c for the shipped case (the first break
+  is not converged in the resolution, see :func:`check`);
 * the breaking term of Croasdale's 2D model (ISO 19906, A.8.2.4.4.2):
   :math:`H_B = 0.68\,\xi\,\sigma_f(\rho_w g h^5/E)^{1/4}`, :math:`\xi = (\sin\alpha + \mu\cos\alpha)/(\cos\alpha -
   \mu\sin\alpha)` with the face's ``friction_coefficient`` :math:`\mu` (Coulomb friction,
@@ -153,7 +156,7 @@ class BreakingMonitor(Monitor):
         self.x_of_i = x_edge + (np.arange(nx) + 0.5) * spacing
         self.softened = softened_strain
         self.min_piece = ny * ny
-        #: the particles of the intact sheet at the last sample (the ones whose top stays dry)
+        #: the particles of the intact sheet at the last :meth:`sheet_mask` (the ones whose top stays dry)
         self.sheet = np.ones(len(self.i), dtype=bool)
 
     def labels(self, eps_p: np.ndarray) -> np.ndarray:
@@ -176,14 +179,24 @@ class BreakingMonitor(Monitor):
             lab = new
         return np.where(intact, lab, -1)
 
-    def sample(self, arrays: dict) -> dict[str, float]:
-        lab = self.labels(arrays["eps_p"])
+    def _sheet(self, lab: np.ndarray) -> np.ndarray | None:
+        """The sheet on the (nx, ny) lattice: the biggest intact set in the far quarter (None: none left)."""
         far = lab[(3 * self.nx) // 4:]
         ids, counts = np.unique(far[far >= 0], return_counts=True)
-        if len(ids) == 0:
+        return None if len(ids) == 0 else lab == ids[np.argmax(counts)]
+
+    def sheet_mask(self, eps_p: np.ndarray) -> np.ndarray:
+        """The particles of the intact sheet (bool over the solid) at plastic strain ``eps_p``."""
+        sheet = self._sheet(self.labels(eps_p))
+        self.sheet = np.zeros(len(self.i), dtype=bool) if sheet is None else sheet[self.i, self.j]
+        return self.sheet
+
+    def sample(self, arrays: dict) -> dict[str, float]:
+        lab = self.labels(arrays["eps_p"])
+        sheet = self._sheet(lab)
+        if sheet is None:
             self.sheet = np.zeros(len(self.i), dtype=bool)
             return {"front_x0": float("nan"), "pieces": 0.0}
-        sheet = lab == ids[np.argmax(counts)]  # the sheet: the biggest intact set in the far quarter
         self.sheet = sheet[self.i, self.j]
         rows = sheet.any(axis=0)
         first = np.argmax(sheet, axis=0)  # the foremost sheet cell of each row
@@ -234,7 +247,11 @@ def build(cfg, builder) -> CaseBuild:
                           friction=mu), pts, shape_normals(poly, pts, dx, 2))
     mat = material_from_config(m)
     monitor = BreakingMonitor(x, dx, geo["x_edge"], bottom, geo["nx"], geo["ny"], mat.softened_strain)
-    return CaseBuild(monitors=[monitor], dry_top=lambda: monitor.sheet)
+    # the mask follows the sheet every 5 ms of simulated time: 1/40 of the time the structure takes to advance
+    # a spacing (dx / V = 0.22 s) and 1/75 of the heave period of a broken piece (2 pi sqrt(rho_i H /
+    # (rho_w g)) = 0.38 s), the time it takes a flooded piece to respond; it was the output interval (also
+    # 5 ms), so the shipped runs are unchanged, but now time.output_interval no longer changes the physics
+    return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005)
 
 
 # -- measurements ------------------------------------------------------------------------------------------
@@ -275,6 +292,19 @@ def cycle_loads(series, events) -> list[dict]:
     return out
 
 
+def _theory_first_break(cfg) -> float:
+    """Where the quasi-static beam theory (:mod:`.theory`) puts the first break at the case's parameters [l_c]."""
+    from .theory import first_break
+
+    s, m = cfg.setup, cfg.material
+    r = first_break(youngs_modulus=m.youngs_modulus, poisson_ratio=m.poisson_ratio, thickness=s.thickness,
+                    ice_density=m.density, water_density=cfg.water.density,
+                    flexural_strength=material_from_config(m).plane_strain_tensile_strength(),
+                    slope_angle_deg=s.slope_angle_deg, speed=s.speed, ramp_time=s.ramp_time,
+                    gravity=up_axis(cfg.physics.gravity)[1], variant="static")
+    return r["position_lc"]
+
+
 def check(run_dir, series, cfg) -> list[CheckResult]:
     lc = characteristic(cfg)
     events = breaking_events(series, cfg)
@@ -291,9 +321,14 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
         dist = events[0]["distance"]
         out.append(CheckResult("first crack from the face [m]", dist, ref,
                                "within 17% (paper's SPH: +17%)", abs(dist - ref) / ref < 0.174))
-    lo, hi = elastic_band()
-    out.append(CheckResult("first breaking length / l_c [-]", first / lc, math.pi / math.sqrt(8.0),
-                           f"{lo:.2f} to {hi:.2f} (moment > 90% of max)", lo <= first / lc <= hi))
+    # Beam theory's own first break at the case's speed and ramp (.theory, quasi-static: 1.155 l_c for the
+    # shipped case) as context, not as a pass: the resolution study moved the first break from 0.90 to 0.97
+    # to 1.22 l_c at H/4, H/6, H/8 (docs/results/sloping_first_break_gf0.86206.md), not converged, and the
+    # theory's own variants at this ramp span 1.155 (static) to 1.77 (the water's added mass) and 1.82 l_c
+    # (flooded top; docs/results/sloping_theory.md), so no tolerance about it can be justified yet.
+    theory_lc = _theory_first_break(cfg)
+    out.append(CheckResult("first breaking length / l_c [-]", first / lc, theory_lc,
+                           "context: beam theory (quasi-static)", True, info=True))
     out.append(CheckResult("breaking events [-]", len(events), 2, ">= 2 (breaking repeats)", len(events) >= 2))
     pieces = float(series["pieces"][-1])
     out.append(CheckResult("broken pieces at the end [-]", pieces, 2, ">= 2 (pieces pile up)", pieces >= 2))

@@ -249,7 +249,9 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
     # above the bottom fibre) at the material's plane-strain tensile strength when the flexural stress is
     # sigma_t / (1 - dx/H); the peak lies above that (the crack must still grow through the softening band)
     # by at most PEAK_OVER_FIRST_YIELD (see there). A strength off by a factor of two misses by 50% or more.
-    first_yield = mat.plane_strain_tensile_strength() / (1.0 - dx / h)
+    # (In 3D the narrow beam's bottom fibre is in uniaxial tension, free across its width: the uniaxial strength.)
+    strength = mat.uniaxial_tensile_strength() if cfg.case.dimension == 3 else mat.plane_strain_tensile_strength()
+    first_yield = strength / (1.0 - dx / h)
     ratio = sigma_peak / first_yield
     out.append(CheckResult("peak flexural stress [Pa]", sigma_peak, first_yield,
                            f"1 to {PEAK_OVER_FIRST_YIELD:g} x sigma_t/(1-dx/H)", 1.0 <= ratio <= PEAK_OVER_FIRST_YIELD))

@@ -126,25 +126,36 @@ class SheetPieces(Monitor):
         self.sheet = np.ones(self.solid_count, dtype=bool)
 
     def labels(self, eps_p: np.ndarray) -> tuple[np.ndarray, int]:
-        """Connected components of the intact cells (face neighbours): 0 for a cracked cell."""
+        """Connected components of the intact cells (face neighbours): 0 for a cracked cell; ``eps_p`` over
+        the sheet's particles."""
         from scipy import ndimage
 
         intact = np.zeros(self.shape, dtype=bool)
         intact[self.index] = eps_p < self.softened
         return ndimage.label(intact)
 
-    def sample(self, arrays: dict) -> dict[str, float]:
-        eps = np.asarray(arrays["eps_p"])[self.select]
-        lab, count = self.labels(eps)
+    def _find(self, eps_full: np.ndarray):
+        """(labels, the sheet's label or 0) at the plastic strain of the whole solid; sets ``sheet``."""
+        lab, _ = self.labels(np.asarray(eps_full)[self.select])
         anchored = lab[self.anchor]
         ids, sizes = np.unique(anchored[anchored > 0], return_counts=True)
-        mask = np.zeros(self.solid_count, dtype=bool)
+        self.sheet = np.zeros(self.solid_count, dtype=bool)
         if len(ids) == 0:
-            self.sheet = mask
+            return lab, 0
+        sheet_id = int(ids[np.argmax(sizes)])
+        self.sheet[self.select] = lab[self.index] == sheet_id
+        return lab, sheet_id
+
+    def sheet_mask(self, eps_p: np.ndarray) -> np.ndarray:
+        """The particles of the intact sheet (bool over the solid) at plastic strain ``eps_p``: the case's
+        dry-top rule (:class:`icesph.cases.common.CaseBuild`)."""
+        self._find(eps_p)
+        return self.sheet
+
+    def sample(self, arrays: dict) -> dict[str, float]:
+        lab, sheet_id = self._find(arrays["eps_p"])
+        if sheet_id == 0:
             return {"sheet_fraction": 0.0, "pieces": 0.0}
-        sheet_id = ids[np.argmax(sizes)]
-        on_sheet = lab[self.index] == sheet_id
-        mask[self.select] = on_sheet
-        self.sheet = mask
-        all_ids, all_sizes = np.unique(lab[(lab > 0) & (lab != sheet_id)], return_counts=True)
-        return {"sheet_fraction": float(on_sheet.mean()), "pieces": float(np.sum(all_sizes >= self.min_piece))}
+        _, sizes = np.unique(lab[(lab > 0) & (lab != sheet_id)], return_counts=True)
+        on_sheet = self.sheet[self.select]
+        return {"sheet_fraction": float(on_sheet.mean()), "pieces": float(np.sum(sizes >= self.min_piece))}

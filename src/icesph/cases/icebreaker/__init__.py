@@ -131,7 +131,8 @@ def build(cfg, builder) -> CaseBuild:
     anchor[-1], anchor[:, 0], anchor[:, -1] = True, True, True  # the cells along the clamped edges
     monitor = SheetPieces(sheet.positions, dx, sheet.lo, sheet.counts, material_from_config(m).softened_strain,
                           anchor=anchor, solid_count=len(sheet.positions), min_piece=sheet.counts[-1] ** 2)
-    return CaseBuild(monitors=[monitor], dry_top=lambda: monitor.sheet)
+    # the intact sheet keeps its dry top, updated every 5 ms of simulated time (as the sloping cases)
+    return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005)
 
 
 # -- measurements ------------------------------------------------------------------------------------------
@@ -191,7 +192,7 @@ def breaking(run_dir, cfg) -> dict:
     anchor[-1], anchor[:, 0], anchor[:, -1] = True, True, True
     mon = SheetPieces(x0, dx, lo, counts, softened, anchor=anchor, min_piece=counts[-1] ** 2)
     mon.sample({"eps_p": eps})
-    lab, _ = mon.labels(eps)
+    lab, _ = mon.labels(eps)  # the sheet's particles are the whole ice here
     sheet_id = lab[mon.index][mon.sheet]
     sheet_id = int(sheet_id[0]) if len(sheet_id) else -1
     sizes = np.bincount(lab.ravel())[1:]

@@ -54,3 +54,26 @@ def test_window_starts_when_the_bow_is_in_and_block_errors_shrink_with_noise():
     assert r["stderr"] == pytest.approx(5.0 / np.sqrt(n), rel=0.4)
     drift = block_average(t, 50.0 + 2.0 * t, 2.0, 10.0, blocks=8)
     assert drift["stderr"] > 10 * 5.0 / np.sqrt(n)  # a 16 N drift: block means spread 16/sqrt(12), 26 times
+
+
+def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tmp_path):
+    # Synthetic runs (a resistance of 40 N + 100 N s/m times V, with noise, over 20 s) at two speeds for each
+    # of the paper's thicknesses: the table gives back each mean within its noise and Lindqvist's estimate
+    # for that hull, ice and speed, and the plot is drawn.
+    rng = np.random.default_rng(5)
+    points = []
+    for name in ("icebreaker", "icebreaker-60mm"):
+        for speed in (0.115, 0.345):
+            cfg = load_case(name, [f"setup.speed={speed}"])
+            t = np.arange(0.0, 20.0, 0.01)
+            series = {"time": t, "ship_fx": -(40.0 + 100.0 * speed + rng.normal(0.0, 5.0, len(t)))}
+            points.append((cfg, series, tmp_path / f"{name}-{speed}"))
+    written = icebreaker.collect_sweeps(points, tmp_path)
+    text = (tmp_path / "resistance.md").read_text()
+    assert (tmp_path / "resistance.png").is_file() and len(written) == 2
+    rows = [line.split("|")[1:-1] for line in text.splitlines() if line.startswith("| 0.0")]
+    assert len(rows) == 4
+    for cfg, _, _ in points:
+        row = next(r for r in rows if float(r[0]) == cfg.setup.thickness and float(r[1]) == pytest.approx(cfg.setup.speed))
+        assert float(row[3]) == pytest.approx(40.0 + 100.0 * cfg.setup.speed, abs=0.5)
+        assert float(row[5]) == pytest.approx(icebreaker.estimates(cfg)["lindqvist"], rel=1e-3)

@@ -106,14 +106,14 @@ def _cmd_check(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .sweep import collect, run_sweep
+    from .sweep import collect_all, run_sweep
 
     if args.collect:
         if args.case or args.vary or args.set or args.shard or args.quick or args.end_time is not None:
             raise CaseError("--collect DIR tabulates the sweep in DIR: give no case, --vary, --set, --shard, "
                             "--quick or --end-time with it")
-        path = collect(args.collect)
-        print(f"wrote {path}")
+        for path in collect_all(args.collect):
+            print(f"wrote {path}")
         return 0
     if not args.case or not args.out:
         raise CaseError("icesph sweep: give a CASE, one or more --vary key.path=v1,v2,... and --out DIR "
@@ -252,7 +252,9 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--vary", action="append", metavar="KEY=V1,V2,...",
                     help="a key and its values (TOML syntax); several --vary make a grid")
     sw.add_argument("--shard", metavar="I/N", help="run only the points with index I modulo N (a job array)")
-    sw.add_argument("--collect", metavar="DIR", help="write DIR/sweep.csv: each point's values, status and check")
+    sw.add_argument("--collect", metavar="DIR", nargs="+",
+                    help="write DIR/sweep.csv: each point's values, status and check; with several DIRs (e.g. one "
+                         "speed sweep per ice thickness) a case's own table and plot of them all, in the first")
     hl = sub.add_parser("hull", help="the parametric icebreaker hull: write its mesh, print its hydrostatics and "
                                      "the angles it has along the bow waterline")
     hl.add_argument("--set", action="append", metavar="KEY=VALUE",

@@ -7,8 +7,11 @@ may start at once), each into ``DIR/point_KKKK`` with its own ``case.toml``, tim
 checkpoints. ``DIR/sweep.json`` lists the points and their overrides. Every point is validated before any
 is run, so a bad value stops the whole sweep with the key named. Run again, the sweep skips the points
 that are complete, resumes those that were stopped and have a checkpoint, and leaves those that went
-unstable alone. ``icesph sweep --collect DIR`` writes ``DIR/sweep.csv``: one row per point with its
-values, status, wall time and, for a completed point, every figure of the case's check.
+unstable alone. ``icesph sweep --collect DIR [DIR ...]`` writes ``DIR/sweep.csv``: one row per point with
+its values, status, wall time and, for a completed point, every figure of the case's check. A case whose
+module has ``collect_sweeps(points, out)`` also gets all the completed points of the folders given together
+(e.g. a speed sweep at each ice thickness) and writes its own table and plot into the first folder
+(the icebreaker's resistance against speed, :func:`icesph.cases.icebreaker.collect_sweeps`).
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from pathlib import Path
 from .errors import CaseError, OutputError
 from .io.atomic import atomic_write_text
 
-__all__ = ["parse_vary", "plan_points", "run_sweep", "collect", "PLAN"]
+__all__ = ["parse_vary", "plan_points", "run_sweep", "collect", "collect_all", "PLAN"]
 
 PLAN = "sweep.json"
 
@@ -182,3 +185,28 @@ def collect(out: str | Path) -> Path:
     writer.writerows(rows)
     atomic_write_text(path, text.getvalue())
     return path
+
+
+def collect_all(folders) -> list[Path]:
+    """:func:`collect` each sweep folder, then hand the completed points of each case kind to its module's
+    ``collect_sweeps(points, out)`` (points: (config, time series, folder)), writing into the first folder.
+    Returns every path written."""
+    from .cases.registry import case_module
+    from .config import load_case
+    from .io.timeseries import read_timeseries
+
+    folders = [Path(f) for f in folders]
+    written = [collect(f) for f in folders]
+    by_kind: dict[str, list] = {}
+    for out in folders:
+        plan = json.loads((out / PLAN).read_text())
+        for p in plan["points"]:
+            where = out / p["dir"]
+            if _status(where) == "completed":
+                cfg = load_case(where / "case.toml")
+                by_kind.setdefault(cfg.setup.kind, []).append((cfg, read_timeseries(where / "timeseries.csv"), where))
+    for kind, points in by_kind.items():
+        module = case_module(kind)
+        if hasattr(module, "collect_sweeps"):
+            written += list(module.collect_sweeps(points, folders[0]))
+    return written

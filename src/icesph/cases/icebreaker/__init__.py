@@ -47,7 +47,7 @@ from ..common import CaseBuild, CheckResult
 from ..level_ice import SheetPieces, add_floating_sheet
 
 __all__ = ["Setup", "build", "check", "details", "postprocess", "QUICK", "resistance_window", "resistance",
-           "estimates"]
+           "estimates", "collect_sweeps"]
 
 #: the quick variant (tests): a small sheet at H/2, the bow's first 0.5 m of hull, 0.25 s of contact
 QUICK = ["setup.sheet_length=0.8", "setup.start_gap=0.08", "setup.sheet_width=1.2", "setup.hull_keep_length=0.5", "numerics.spacing=0.02",
@@ -296,4 +296,52 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
                               ylim=(-half, half), name=f"breaking_{label}.png")
             if path is not None:
                 written.append(path)
+    return written
+
+
+def collect_sweeps(points, out) -> list[Path]:
+    """The resistance against speed for every thickness in ``points`` ((config, series, folder) of the
+    completed runs of one or more sweeps; :func:`icesph.sweep.collect_all`): ``resistance.md`` (R with its
+    standard error, Lindqvist and Riska, their ratios, model and full scale) and ``resistance.png`` (the
+    paper's Fig. 18: R against V for each thickness, the estimates as lines), written into ``out``."""
+    from ...io.atomic import atomic_write_text
+    from ...io.plots import plt, save_figure
+
+    out = Path(out)
+    rows = []
+    for cfg, series, where in points:
+        r, est = resistance(series, cfg), estimates(cfg)
+        rows.append(dict(cfg=cfg, folder=str(where), thickness=cfg.setup.thickness, speed=cfg.setup.speed,
+                         mean=r["mean"], stderr=r["stderr"], lindqvist=est["lindqvist"], riska=est["riska"]))
+    rows.sort(key=lambda r: (r["thickness"], r["speed"]))
+    lines = ["Written by `icesph sweep --collect` for the icebreaker's points: the mean resistance R over the window "
+             "after the bow entered the ice, with its block-average standard error, beside Lindqvist's and Riska's "
+             "estimates for the same hull and ice.", "",
+             "| H [m] | V [m/s] | V full [kn] | R [N] | +- [N] | Lindqvist [N] | Riska [N] | R / Lindqvist | "
+             "R / Riska | R full [kN] | run |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lam = r["cfg"].setup.scale
+        lines.append(f"| {r['thickness']:g} | {r['speed']:.4g} | {r['speed'] * math.sqrt(lam) / (1852 / 3600):.3g} | "
+                     f"{r['mean']:.4g} | {r['stderr']:.2g} | {r['lindqvist']:.4g} | {r['riska']:.4g} | "
+                     f"{r['mean'] / r['lindqvist']:.3g} | {r['mean'] / r['riska']:.3g} | "
+                     f"{r['mean'] * lam**3 / 1e3:.4g} | {r['folder']} |")
+    written = [out / "resistance.md"]
+    atomic_write_text(written[0], "\n".join(lines) + "\n")
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k, thickness in enumerate(sorted({r["thickness"] for r in rows})):
+        mine = [r for r in rows if r["thickness"] == thickness]
+        colour = f"C{k}"
+        ax.errorbar([r["speed"] for r in mine], [r["mean"] for r in mine], yerr=[r["stderr"] for r in mine],
+                    fmt="o", color=colour, capsize=3, label=f"icesph, H = {thickness * 1e3:g} mm")
+        cfg = mine[0]["cfg"]
+        speeds = np.linspace(0.0, 1.1 * max(r["speed"] for r in mine), 40)
+        lind = [estimates(cfg.model_copy(update={"setup": cfg.setup.model_copy(update={"speed": max(v, 1e-9)})}))
+                for v in speeds]
+        ax.plot(speeds, [e["lindqvist"] for e in lind], "--", color=colour, lw=1, label=f"Lindqvist, {thickness * 1e3:g} mm")
+        ax.plot(speeds, [e["riska"] for e in lind], ":", color=colour, lw=1, label=f"Riska, {thickness * 1e3:g} mm")
+    ax.set_xlabel("ship speed V [m/s] (model scale)")
+    ax.set_ylabel("ice resistance R [N] (model scale)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    written.append(save_figure(fig, out / "resistance.png"))
     return written

@@ -256,3 +256,24 @@ def test_a_hull_body_writes_its_moving_surface_beside_the_snapshots(tmp_path):
             t = float(h.attrs["time"])
             np.testing.assert_allclose(h["ship/vertices"][...], hull.vertices + [-4.0 + 0.1 * t, 0.0, -0.34], atol=1e-12)
             np.testing.assert_array_equal(h["ship/faces"][...], hull.faces)
+
+
+def test_discs_and_polygons_take_an_axis_in_3d():
+    # A cylinder along y is the cylinder along z with its coordinates turned cyclically (its in-plane
+    # coordinates (z, x) take the place of (x, y), as plane_axes says), particle for particle, and its normals
+    # turn with it; a prism along x likewise (in-plane (y, z)).
+    from icesph.bodies import Disc, Polygon
+
+    along_z = Disc((0.1, 0.2, 0.0), 0.05, (0.0, 0.06))
+    along_y = Disc((0.2, 0.0, 0.1), 0.05, (0.0, 0.06), axis="y")
+    xz, xy = shape_particles(along_z, DX, 3, 3), shape_particles(along_y, DX, 3, 3)
+    turned = xz[:, [1, 2, 0]]
+    key = lambda a: np.lexsort(np.round(a, 9).T)  # noqa: E731
+    np.testing.assert_allclose(turned[key(turned)], xy[key(xy)], atol=1e-12)
+    nz, ny = shape_normals(along_z, xz, DX, 3), shape_normals(along_y, xy, DX, 3)
+    np.testing.assert_allclose(nz[:, [1, 2, 0]][key(turned)], ny[key(xy)], atol=1e-9)
+    tri = ((0.0, 0.0), (0.1, 0.0), (0.0, 0.08))
+    pz = shape_particles(Polygon(tri, (0.0, 0.05)), DX, 3, 3)
+    px = shape_particles(Polygon(tri, (0.0, 0.05), axis="x"), DX, 3, 3)
+    turned = pz[:, [2, 0, 1]]
+    np.testing.assert_allclose(turned[key(turned)], px[key(px)], atol=1e-12)

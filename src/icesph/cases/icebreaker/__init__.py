@@ -64,6 +64,8 @@ class Setup(Strict):
     start_gap: float = Field(0.05, gt=0, le=1.0e2, description="the stem's distance from the ice edge at t = 0, "
                                                                "at the waterline [m]")
     friction_coefficient: float = Field(0.1, ge=0, le=1.0, description="Coulomb friction mu between hull and ice [-]")
+    clamped_edges: list[Literal["x+", "y-", "y+"]] = Field(
+        ["x+", "y-", "y+"], description="the sheet's clamped edges (the paper: all but x-, the one the ship enters)")
     ship: HullParameters = Field(HullParameters(), description="the parametric hull (icesph.bodies.hull), [setup.ship]")
     hull_keep_length: float = Field(0.0, ge=0, le=1.0e3, description="keep the hull's particles only this far aft "
                                     "of the stem [m] (0: the whole hull), for runs too short for the ice to reach the rest")
@@ -77,6 +79,22 @@ class Setup(Strict):
 def _ship_x0(s) -> float:
     """x of the hull's own origin at t = 0, so that the stem at the waterline is ``start_gap`` before x = 0."""
     return -s.start_gap - s.ship.stem_x
+
+
+def _anchor(cfg, counts) -> np.ndarray:
+    """The cells of the sheet's lattice along its clamped edges (the intact sheet is what holds to them);
+    the far quarter when none is clamped."""
+    anchor = np.zeros(counts, dtype=bool)
+    edges = cfg.setup.clamped_edges
+    if not edges:
+        anchor[(3 * counts[0]) // 4:] = True
+    if "x+" in edges:
+        anchor[-1] = True
+    if "y-" in edges:
+        anchor[:, 0] = True
+    if "y+" in edges:
+        anchor[:, -1] = True
+    return anchor
 
 
 def resistance_window(cfg) -> tuple[float, float]:
@@ -105,7 +123,7 @@ def build(cfg, builder) -> CaseBuild:
     sheet = add_floating_sheet(
         builder, lo=(0.0, -0.5 * s.sheet_width), hi=(s.sheet_length, 0.5 * s.sheet_width), thickness=s.thickness,
         level=w.level, ice_density=m.density, water_density=w.density, gravity=g, poisson_ratio=m.poisson_ratio,
-        clamped=("x+", "y-", "y+"), key="setup")
+        clamped=tuple(s.clamped_edges), key="setup")
     if s.ship.draft <= w.level - sheet.bottom:
         raise CaseError(f"setup.ship.draft = {s.ship.draft!r}: the hull does not reach below the ice "
                         f"({w.level - sheet.bottom:.4g} m under the water), so it meets only its edge")
@@ -127,10 +145,8 @@ def build(cfg, builder) -> CaseBuild:
                 "frictionless", friction=s.friction_coefficient,
                 moment_reference=(x0, 0.0, w.level))  # midship on the centreline, at the waterline
     builder.add_body(body, pts, shape_normals(mesh, pts, dx, 3), (mesh.vertices, mesh.faces))
-    anchor = np.zeros(sheet.counts, dtype=bool)
-    anchor[-1], anchor[:, 0], anchor[:, -1] = True, True, True  # the cells along the clamped edges
     monitor = SheetPieces(sheet.positions, dx, sheet.lo, sheet.counts, material_from_config(m).softened_strain,
-                          anchor=anchor, solid_count=len(sheet.positions), min_piece=sheet.counts[-1] ** 2)
+                          anchor=_anchor(cfg, sheet.counts), solid_count=len(sheet.positions), min_piece=sheet.counts[-1] ** 2)
     # the intact sheet keeps its dry top, updated every 5 ms of simulated time (as the sloping cases)
     return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005)
 
@@ -188,9 +204,7 @@ def breaking(run_dir, cfg) -> dict:
     # the sheet and its pieces, as the monitor finds them
     counts = (int(round(s.sheet_length / dx)), int(round(s.sheet_width / dx)), max(1, int(round(s.thickness / dx))))
     lo = np.array([0.0, -0.5 * counts[1] * dx, x0[:, 2].min() - 0.5 * dx])
-    anchor = np.zeros(counts, dtype=bool)
-    anchor[-1], anchor[:, 0], anchor[:, -1] = True, True, True
-    mon = SheetPieces(x0, dx, lo, counts, softened, anchor=anchor, min_piece=counts[-1] ** 2)
+    mon = SheetPieces(x0, dx, lo, counts, softened, anchor=_anchor(cfg, counts), min_piece=counts[-1] ** 2)
     mon.sample({"eps_p": eps})
     lab, _ = mon.labels(eps)  # the sheet's particles are the whole ice here
     sheet_id = lab[mon.index][mon.sheet]

@@ -12,13 +12,12 @@ run adds (``cohesion`` [Pa] for Drucker-Prager ice).
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-from .atomic import atomic_write_text, temporary_path
+from .atomic import atomic_write_h5, atomic_write_text
 
 __all__ = ["SnapshotWriter"]
 
@@ -72,20 +71,14 @@ class SnapshotWriter:
         if "particle_eps_p" in state:
             fields["plastic_strain"] = state["particle_eps_p"].astype(np.float64)
         fields.update(extra or {})
-        tmp = temporary_path(path)
-        try:
-            with h5py.File(tmp, "w") as f:
-                f.attrs["time"] = time
-                f.attrs["step"] = step
-                for key, value in fields.items():
-                    f.create_dataset(key, data=value)
-                f.create_dataset("connectivity", data=np.arange(len(self.body), dtype=np.int32))
-            with open(tmp, "rb+") as f:
-                os.fsync(f.fileno())
-            os.replace(tmp, path)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
+        def fill(f):
+            f.attrs["time"] = time
+            f.attrs["step"] = step
+            for key, value in fields.items():
+                f.create_dataset(key, data=value)
+            f.create_dataset("connectivity", data=np.arange(len(self.body), dtype=np.int32))
+
+        atomic_write_h5(path, fill)
         layout = [(k, v.dtype.kind, 1 if v.ndim == 1 else v.shape[1]) for k, v in fields.items() if k != "position"]
         self.entries.append((time, name, layout))
         self._write_xdmf(len(self.body))

@@ -7,13 +7,12 @@ file, fsync, rename, and the index rewritten atomically."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-from .atomic import atomic_write_text, temporary_path
+from .atomic import atomic_write_h5, atomic_write_text
 
 __all__ = ["SurfaceWriter"]
 
@@ -49,20 +48,14 @@ class SurfaceWriter:
             return None
         name = f"surf_{step:09d}.h5"
         path = self.folder / name
-        tmp = temporary_path(path)
-        try:
-            with h5py.File(tmp, "w") as f:
-                f.attrs["time"] = time
-                for body_name, (vertices, faces, body) in self.surfaces.items():
-                    g = f.create_group(body_name)
-                    g.create_dataset("vertices", data=np.asarray(vertices, float) + body.displacement_at(time))
-                    g.create_dataset("faces", data=np.asarray(faces, dtype=np.int32))
-            with open(tmp, "rb+") as f:
-                os.fsync(f.fileno())
-            os.replace(tmp, path)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
+        def fill(f):
+            f.attrs["time"] = time
+            for body_name, (vertices, faces, body) in self.surfaces.items():
+                g = f.create_group(body_name)
+                g.create_dataset("vertices", data=np.asarray(vertices, float) + body.displacement_at(time))
+                g.create_dataset("faces", data=np.asarray(faces, dtype=np.int32))
+
+        atomic_write_h5(path, fill)
         self.entries.append((time, name))
         self._write_xdmf()
         return path

@@ -9,20 +9,15 @@ over the first two periods (the 2D check's measure; its bound there is 0.03).
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from pathlib import Path
 
 import numpy as np
 
 from ...analysis import oscillation_period, relative_l2
 from ...config import load_case
-from ...io.timeseries import read_timeseries
-from ...run import run_case
+from ..studies import RESULTS, completed_run, write_table
 from . import STRIP, _beam
 from .reference import timoshenko_first_period, timoshenko_tip_deflection
-
-RESULTS = Path(__file__).resolve().parents[4] / "docs" / "results"
 
 
 def strip(spacings, out_root: Path, results: Path) -> Path:
@@ -30,14 +25,7 @@ def strip(spacings, out_root: Path, results: Path) -> Path:
     for dx in spacings:
         cfg = load_case("cantilever", STRIP + [f"numerics.spacing={dx!r}", "time.end_time=1.6",
                                                "time.snapshot_interval=0.8"])
-        out = out_root / f"dx{dx:g}"
-        series = None
-        if (out / "summary.json").is_file() and (out / "case.toml").is_file():
-            if json.loads((out / "summary.json").read_text()).get("status") == "completed" and \
-                    load_case(out / "case.toml") == cfg:
-                series = read_timeseries(out / "timeseries.csv")
-        if series is None:
-            series = run_case(cfg, out, overwrite=True, progress=False).series
+        series = completed_run(cfg, out_root / f"dx{dx:g}")
         beam = _beam(cfg)
         t, y = series["time"], series["tip_y"]
         ref = timoshenko_tip_deflection(t, **beam)
@@ -49,17 +37,15 @@ def strip(spacings, out_root: Path, results: Path) -> Path:
         window = t <= 2.0 * timoshenko_first_period(**geometry, plane_stress=True)
         l2 = relative_l2(y[window], ref[window])
         n = round(cfg.setup.thickness / dx)
-        rows.append(f"| {dx:g} | {n} x {round(cfg.setup.width / dx)} | {period:+.4f} | {amplitude:+.4f} | {l2:.4f} |")
-    results.mkdir(parents=True, exist_ok=True)
-    lines = [f"Produced by `python -m icesph.cases.cantilever.study {' '.join(sys.argv[1:])}`.", "",
-             "The cantilever (L = 2 m, H = 0.2 m, E = 1e8 Pa, nu = 0.3, hourglass control zeta = 2) as a 3D strip "
+        rows.append([f"{dx:g}", f"{n} x {round(cfg.setup.width / dx)}", f"{period:+.4f}", f"{amplitude:+.4f}",
+                     f"{l2:.4f}"])
+    return write_table(
+        results / "cantilever_strip.md", "icesph.cases.cantilever.study",
+        "The cantilever (L = 2 m, H = 0.2 m, E = 1e8 Pa, nu = 0.3, hourglass control zeta = 2) as a 3D strip "
              "0.2 m wide with free sides, tip load 1000 N/m for 0.5 s, against the Timoshenko modal solution with "
-             "the plane-stress modulus E (plane strain, the 2D case's, would shorten the period by 4.8%).", "",
-             "| dx [m] | particles through H x across | free period error | loaded peak error | L2 over two periods |",
-             "|---|---|---|---|---|"] + rows
-    path = results / "cantilever_strip.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+        "the plane-stress modulus E (plane strain, the 2D case's, would shorten the period by 4.8%).",
+        ["dx [m]", "particles through H x across", "free period error", "loaded peak error", "L2 over two periods"],
+        rows)
 
 
 def main(argv=None) -> int:

@@ -9,16 +9,12 @@ from __future__ import annotations
 
 import argparse
 import csv
-import sys
-import time
+import json
 from pathlib import Path
 
 from ...config import load_case
-from ...io.timeseries import read_timeseries
-from ...run import run_case
+from ..studies import RESULTS, completed_run, write_table
 from . import _kirchhoff, _mindlin, reference
-
-RESULTS = Path(__file__).resolve().parents[4] / "docs" / "results"
 
 
 def convergence(spacings, out_root: Path, results: Path, extra=()) -> Path:
@@ -26,17 +22,8 @@ def convergence(spacings, out_root: Path, results: Path, extra=()) -> Path:
     for dx in spacings:
         cfg = load_case("floating-plate", [f"numerics.spacing={dx!r}", *extra])
         out = out_root / f"dx{dx:g}"
-        series = None
-        if (out / "summary.json").is_file() and (out / "case.toml").is_file():
-            import json
-
-            summary = json.loads((out / "summary.json").read_text())
-            if summary.get("status") == "completed" and load_case(out / "case.toml") == cfg:
-                series, wall = read_timeseries(out / "timeseries.csv"), summary["wall_seconds"]
-        if series is None:
-            t0 = time.perf_counter()
-            result = run_case(cfg, out, overwrite=True, progress=False)
-            series, wall = result.series, time.perf_counter() - t0
+        series = completed_run(cfg, out)
+        wall = json.loads((out / "summary.json").read_text())["wall_seconds"]
         ref, mind, thin = reference(cfg), _mindlin(cfg), _kirchhoff(cfg)
         row = {"dx [m]": dx, "particles through h": round(cfg.setup.thickness / dx)}
         for name in ref["probes"]:
@@ -52,16 +39,12 @@ def convergence(spacings, out_root: Path, results: Path, extra=()) -> Path:
         writer.writeheader()
         writer.writerows(rows)
     ref = reference(load_case("floating-plate"))
-    lines = [f"Produced by `python -m icesph.cases.floating_plate.study {' '.join(sys.argv[1:])}`.".replace("  ", " "), "",
-             "Floating plate (case floating-plate, 3D) under a 1.92 N load on the central columns, settled over "
-             f"0.8 s; l = {ref['length']:.4g} m, R = 6 l. Relative error at each point against the infinite "
-             "plate on a Winkler foundation k = rho_w g with shear deformation (Mindlin, Hankel transform; the "
-             "check's reference) and without (thin plate, Kelvin functions).", "",
-             "| " + " | ".join(rows[0]) + " |", "|" + "---|" * len(rows[0])]
-    lines += ["| " + " | ".join(str(v) for v in r.values()) + " |" for r in rows]
-    path = results / "floating_plate_convergence.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return write_table(
+        results / "floating_plate_convergence.md", "icesph.cases.floating_plate.study",
+        "Floating plate (case floating-plate, 3D) under a 1.92 N load on the central columns, settled over "
+        f"0.8 s; l = {ref['length']:.4g} m, R = 6 l. Relative error at each point against the infinite plate on a "
+        "Winkler foundation k = rho_w g with shear deformation (Mindlin, Hankel transform; the check's reference) "
+        "and without (thin plate, Kelvin functions).", list(rows[0]), [list(r.values()) for r in rows])
 
 
 def main(argv=None) -> int:

@@ -9,25 +9,11 @@ differences between the two.
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from pathlib import Path
 
 from ...config import load_case
-from ...io.timeseries import read_timeseries
-from ...run import run_case
+from ..studies import RESULTS, completed_run, write_table
 from . import QUICK, check, compliance, flexural_stress, initial_stiffness
-
-RESULTS = Path(__file__).resolve().parents[4] / "docs" / "results"
-
-
-def _run(cfg, out: Path):
-    """The run in ``out`` when it is complete and of this case file, else a new one."""
-    if (out / "summary.json").is_file() and (out / "case.toml").is_file():
-        summary = json.loads((out / "summary.json").read_text())
-        if summary.get("status") == "completed" and load_case(out / "case.toml") == cfg:
-            return read_timeseries(out / "timeseries.csv")
-    return run_case(cfg, out, overwrite=True, progress=False).series
 
 
 def bearings(width: float, out_root: Path, results: Path) -> Path:
@@ -36,7 +22,7 @@ def bearings(width: float, out_root: Path, results: Path) -> Path:
         cfg = load_case("three-point-bending", QUICK + ["case.dimension=3", f"setup.width={width!r}",
                                                         f'setup.bearing_shape="{shape}"'])
         out = out_root / shape
-        series = _run(cfg, out)
+        series = completed_run(cfg, out)
         slope, _ = initial_stiffness(series, cfg)
         peak = float(flexural_stress(series, cfg).max())
         checks = {c.name: c for c in check(out, series, cfg)}
@@ -46,18 +32,13 @@ def bearings(width: float, out_root: Path, results: Path) -> Path:
                      f"{checks['pieces at the end [-]'].measured:g}"])
     d_slope = got["mesh"][0] / got["disc"][0] - 1.0
     d_peak = got["mesh"][1] / got["disc"][1] - 1.0
-    results.mkdir(parents=True, exist_ok=True)
-    lines = [f"Produced by `python -m icesph.cases.three_point_bending.study {' '.join(sys.argv[1:])}`.", "",
-             f"The quick three-point bend (H/8, 0.02 m/s) in 3D, {width:g} m wide with free sides, beam theory in "
-             "plane stress. Bearings as built-in cylinders (rings of particles) and as meshed cylinders (128 "
-             "sides, filled on the lattice by signed distance).", "",
-             "| bearings | initial slope [N/m^2] | slope / Timoshenko | peak flexural stress [Pa] | crack x0 [m] | pieces |",
-             "|---|---|---|---|---|---|"]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
-    lines += ["", f"Mesh against built-in: slope {d_slope:+.2%}, peak {d_peak:+.2%}."]
-    path = results / "bend_3d_bearings.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return write_table(
+        results / "bend_3d_bearings.md", "icesph.cases.three_point_bending.study",
+        f"The quick three-point bend (H/8, 0.02 m/s) in 3D, {width:g} m wide with free sides, beam theory in plane "
+        "stress. Bearings as built-in cylinders (rings of particles) and as meshed cylinders (128 sides, filled on "
+        "the lattice by signed distance).",
+        ["bearings", "initial slope [N/m^2]", "slope / Timoshenko", "peak flexural stress [Pa]", "crack x0 [m]",
+         "pieces"], rows, [f"Mesh against built-in: slope {d_slope:+.2%}, peak {d_peak:+.2%}."])
 
 
 def main(argv=None) -> int:

@@ -72,9 +72,11 @@ def _checked(mesh, label: str):
     if not mesh.is_winding_consistent:
         trimesh.repair.fix_winding(mesh)
         repairs.append("turned triangles wound against their neighbours")
-    if not abs(mesh.volume) > 1e-12 * float(mesh.scale) ** 3:
+    with np.errstate(invalid="ignore", divide="ignore"):  # trimesh divides by a zero volume for its centroid
+        volume = float(mesh.volume)
+    if not abs(volume) > 1e-12 * float(mesh.scale) ** 3:
         raise ValueError(f"{label}: the mesh encloses no volume")
-    if mesh.volume < 0:
+    if volume < 0:
         mesh.invert()
         repairs.append("inverted the surface, which was wound inwards (negative volume)")
     if repairs:

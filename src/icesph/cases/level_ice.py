@@ -26,10 +26,26 @@ from ..state import Body
 from ..water import floating_draft, hydrostatic_stress
 from .common import Monitor
 
-__all__ = ["FloatingSheet", "add_floating_sheet", "SheetPieces", "EDGES"]
+__all__ = ["FloatingSheet", "add_floating_sheet", "floating_case", "SheetPieces", "EDGES"]
 
 #: the edges a sheet may be clamped along: the low and high end of each horizontal axis
 EDGES = ("x-", "x+", "y-", "y+")
+
+
+def floating_case(cfg, name: str, dim: int) -> float:
+    """Check what every floating-ice case needs before it builds: its dimension, a [water] table and gravity
+    along the case's vertical (-y in 2D, -z in 3D); returns |g| [m/s^2]. One-line CaseErrors naming the key."""
+    from ..water.forces import up_axis
+
+    if cfg.case.dimension != dim:
+        raise CaseError(f"case.dimension = {cfg.case.dimension!r}: the {name} case is {dim}D")
+    if cfg.water is None:
+        raise CaseError(f"{name}: the case needs a [water] table")
+    up, g = up_axis(cfg.physics.gravity)
+    if abs(up[dim - 1] - 1.0) > 1e-12:
+        raise CaseError(f"physics.gravity = {cfg.physics.gravity!r}: the {name} case expects gravity along "
+                        f"-{'xyz'[dim - 1]}")
+    return g
 
 
 @dataclass(frozen=True)

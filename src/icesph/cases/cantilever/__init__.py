@@ -14,7 +14,6 @@ enough for linear theory).
 
 from __future__ import annotations
 
-import math
 from typing import Literal
 
 import numpy as np

@@ -33,6 +33,7 @@ from ...water import (characteristic_length, floating_draft, hydrostatic_stress,
                       winkler_deflection)
 from ...water.forces import up_axis
 from ..common import CaseBuild, CheckResult, Probe
+from ..level_ice import floating_case
 
 __all__ = ["Setup", "build", "check", "QUICK", "AT_REST", "AT_REST_DISPLACEMENT", "AT_REST_VELOCITY", "reference_deflection",
            "timoshenko_deflection", "winkler_parameters", "DEFLECTION_TOLERANCE", "SETTLED"]
@@ -88,11 +89,7 @@ def reference_deflection(cfg, x) -> np.ndarray:
 
 
 def build(cfg, builder) -> CaseBuild:
-    if cfg.case.dimension != 2:
-        raise CaseError(f"case.dimension = {cfg.case.dimension!r}: the floating-beam case is 2D")
-    up, g = up_axis(cfg.physics.gravity)
-    if abs(up[1] - 1.0) > 1e-12:
-        raise CaseError(f"physics.gravity = {cfg.physics.gravity!r}: the floating-beam case expects gravity along -y")
+    g = floating_case(cfg, "floating-beam", 2)
     dx = cfg.numerics.spacing
     length, h = _geometry(cfg)
     w, m = cfg.water, cfg.material

@@ -32,7 +32,7 @@ from ...config.base import Strict
 from ...errors import CaseError
 from ...water.forces import up_axis
 from ..common import CaseBuild, CheckResult, Probe
-from ..level_ice import add_floating_sheet
+from ..level_ice import add_floating_sheet, floating_case
 from .theory import disc_load_deflection, free_disc_ratio, plate_parameters, point_load_deflection
 
 __all__ = ["Setup", "build", "check", "postprocess", "QUICK", "TOLERANCE", "QUICK_TOLERANCE", "reference", "details"]
@@ -79,11 +79,7 @@ def reference(cfg) -> dict:
 
 
 def build(cfg, builder) -> CaseBuild:
-    if cfg.case.dimension != 3:
-        raise CaseError(f"case.dimension = {cfg.case.dimension!r}: the floating-plate case is 3D")
-    up, g = up_axis(cfg.physics.gravity)
-    if abs(up[2] - 1.0) > 1e-12:
-        raise CaseError(f"physics.gravity = {cfg.physics.gravity!r}: the floating-plate case expects gravity along -z")
+    g = floating_case(cfg, "floating-plate", 3)
     s, w, m, dx = cfg.setup, cfg.water, cfg.material, cfg.numerics.spacing
     ref = reference(cfg)
     if ref["columns"] == 0:
@@ -123,8 +119,8 @@ def _kirchhoff(cfg) -> dict:
 
 def check(run_dir, series, cfg, tolerance: float = TOLERANCE) -> list[CheckResult]:
     """Settled deflection at 0, l and 2l against the infinite plate with shear, each within ``tolerance``
-    of its own value; that the run settled; the thin-plate figures and the edge's effect beside them."""
-    mindlin, thin = _mindlin(cfg), _kirchhoff(cfg)
+    of its own value; that the run settled (the thin-plate figures and the edge's effect: :func:`details`)."""
+    mindlin = _mindlin(cfg)
     ref = reference(cfg)
     out = []
     t = series["time"]

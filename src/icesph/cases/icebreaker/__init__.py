@@ -44,7 +44,7 @@ from ...state import Body
 from ...water import characteristic_length
 from ...water.forces import up_axis
 from ..common import CaseBuild, CheckResult
-from ..level_ice import SheetPieces, add_floating_sheet
+from ..level_ice import SheetPieces, add_floating_sheet, floating_case
 
 __all__ = ["Setup", "build", "check", "details", "postprocess", "QUICK", "resistance_window", "resistance",
            "estimates", "collect_sweeps"]
@@ -109,13 +109,7 @@ def resistance_window(cfg) -> tuple[float, float]:
 
 def build(cfg, builder) -> CaseBuild:
     s, dx, m = cfg.setup, cfg.numerics.spacing, cfg.material
-    if cfg.case.dimension != 3:
-        raise CaseError(f"case.dimension = {cfg.case.dimension!r}: the icebreaker case is 3D")
-    if cfg.water is None:
-        raise CaseError("icebreaker: the case needs a [water] table")
-    up, g = up_axis(cfg.physics.gravity)
-    if abs(up[2] - 1.0) > 1e-12:
-        raise CaseError(f"physics.gravity = {cfg.physics.gravity!r}: the icebreaker case expects gravity along -z")
+    g = floating_case(cfg, "icebreaker", 3)
     if s.sheet_width <= s.ship.beam + 4 * dx:
         raise CaseError(f"setup.sheet_width = {s.sheet_width!r}: expected wider than the hull's beam "
                         f"({s.ship.beam!r} m) and four spacings, or the ship breaks no channel")

@@ -63,6 +63,7 @@ from ...state import Body
 from ...water import characteristic_length, floating_draft, hydrostatic_stress
 from ...water.forces import up_axis
 from ..common import CaseBuild, CheckResult, Monitor
+from ..level_ice import floating_case
 
 __all__ = ["Setup", "build", "check", "postprocess", "QUICK", "BreakingMonitor", "breaking_events",
            "croasdale_breaking_load", "cycle_loads", "elastic_band"]
@@ -206,13 +207,7 @@ class BreakingMonitor(Monitor):
 
 
 def build(cfg, builder) -> CaseBuild:
-    if cfg.case.dimension != 2:
-        raise CaseError(f"case.dimension = {cfg.case.dimension!r}: the sloping-structure case is 2D")
-    if cfg.water is None:
-        raise CaseError("sloping-structure: the case needs a [water] table")
-    up, g = up_axis(cfg.physics.gravity)
-    if abs(up[1] - 1.0) > 1e-12:
-        raise CaseError(f"physics.gravity = {cfg.physics.gravity!r}: the sloping-structure case expects gravity along -y")
+    g = floating_case(cfg, "sloping-structure", 2)
     s, dx, w, m = cfg.setup, cfg.numerics.spacing, cfg.water, cfg.material
     if s.friction_coefficient * math.tan(math.radians(s.slope_angle_deg)) >= 1.0 - 1.0e-9:
         raise CaseError(

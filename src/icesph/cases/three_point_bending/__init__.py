@@ -22,7 +22,6 @@ indentation at the three bearings). References:
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Literal
 

@@ -26,6 +26,7 @@ CASES = {
     "icebreaker": "icebreaker",
     "icebreaker-60mm": "icebreaker/case_60mm.toml",
     "icebreaker-reduced": "icebreaker/case_reduced.toml",
+    "icebreaker-reduced-60mm": "icebreaker/case_reduced_60mm.toml",
     "sloping-structure": "sloping_structure",
     "sloping-structure-31mpa": "sloping_structure/case_31mpa.toml",
 }

@@ -211,6 +211,11 @@ def breaking(run_dir, cfg) -> dict:
     out["pieces"] = len(ids)
     out["piece_size_over_lc"] = (float(np.median(np.sqrt(sizes[ids - 1] / counts[-1]) * dx)) / lc
                                  if len(ids) else float("nan"))
+    # pieces pushed down along the hull: ice more than H below the intact sheet's bottom, and ice down at the
+    # bilge (deeper than half the draft: only a piece that the hull turned and slid down its side gets there)
+    z, bottom = snap["position"][ice, 2], cfg.water.level - s.thickness * cfg.material.density / cfg.water.density
+    out["submerged"] = int(np.sum(z < bottom - s.thickness))
+    out["at_bilge"] = int(np.sum(z < cfg.water.level - 0.5 * s.ship.draft))
     behind = x0[:, 0] < stem - s.ship.bow_length
     if behind.any():
         intact_behind = mon.sheet & behind
@@ -259,6 +264,8 @@ def details(run_dir, series, cfg) -> list[str]:
         lines.append(f"breaking: {b['cracked_at_bow']} fully softened particles along the bow's path, {b['pieces']} "
                      f"pieces broken off, median size {b['piece_size_over_lc']:.3g} l_c"
                      + (f", channel {b['channel_over_beam']:.3g} beams wide" if "channel_over_beam" in b else ""))
+        lines.append(f"along the hull: {b['submerged']} ice particles pushed more than H below the sheet, "
+                     f"{b['at_bilge']} of them deeper than half the draft (pieces passing under the hull)")
     return lines
 
 

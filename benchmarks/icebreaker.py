@@ -1,0 +1,128 @@
+"""Throughput and memory of the 3D icebreaker in level ice (not a test), and what the full cases would take.
+
+For each case in ``--cases`` (default: the two reduced cases a CPU can take), in each precision: the case
+as shipped (hull, clamped sheet, water with the dry top, hull-ice friction), built on ``--device``, three
+warm-up steps, then ``--steps`` timed steps from t = 0 (the ship still short of the ice, so the pair
+passes see the sheet's own neighbours; in contact, the few hundred particles at the bow have more).
+Reports particle-steps/s and the bytes per particle of every device array the run holds (model, both
+states, solver with its neighbour list, diagnostics: :mod:`icesph.memory`).
+
+With ``--full`` it also builds the full cases (``icebreaker``, ``icebreaker-60mm``) without stepping them,
+for their particle count, time step, step count and memory, and puts their particle-steps per speed against
+the static GPU estimate of ``benchmarks/results/gpu_profile.md`` (its roofline rows; no GPU has measured
+them yet), which gives the time per speed and for a five-speed sweep on one H100 and one H200.
+
+    python benchmarks/icebreaker.py                       # writes benchmarks/results/icebreaker.{md,json}
+    python benchmarks/icebreaker.py --full                # and the full cases' projection
+    python benchmarks/icebreaker.py --steps 5 --precisions float64 --out /tmp/ib
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import sys
+import time
+from pathlib import Path
+
+RESULTS = Path(__file__).resolve().parent / "results"
+SPEEDS = 5  # the paper's 1 to 5 kn
+
+
+def measure(case: str, steps: int, precision: str, device: str) -> dict:
+    from icesph.config import load_case
+    from icesph.memory import device_bytes
+    from icesph.run import Simulation
+
+    cfg = load_case(case, [f'numerics.precision="{precision}"'])
+    t0 = time.perf_counter()
+    sim = Simulation(cfg, device)
+    built = time.perf_counter() - t0
+    row = {"case": case, "precision": precision, "particles": sim.model.particle_count,
+           "solid": int(sim.model.solid_count) if hasattr(sim.model, "solid_count") else None,
+           "dt": sim.dt, "steps_per_run": int(round(cfg.time.end_time / sim.dt)), "end_time": cfg.time.end_time,
+           "build_seconds": built}
+    if steps:
+        sim.advance(3)  # compile and warm up
+        t0 = time.perf_counter()
+        sim.advance(steps)
+        sim.solver.check()
+        wall = time.perf_counter() - t0
+        row.update(steps=steps, wall_seconds=wall, particle_steps_per_second=row["particles"] * steps / wall)
+    total = device_bytes({"model": sim.model, "solver": sim.solver, "state": sim.state, "spare": sim.spare,
+                          "diagnostics": sim.diagnostics})
+    row["bytes_per_particle"] = total / row["particles"]
+    row["device_bytes"] = total
+    return row
+
+
+def roofline() -> list[dict]:
+    """The roofline rows of benchmarks/results/gpu_profile.md: traffic, rebuild, H100 and H200 particle-steps/s."""
+    path = RESULTS / "gpu_profile.md"
+    rows = []
+    for line in path.read_text().splitlines():
+        m = re.match(r"\|\s*(ideal|no reuse)\s*\|\s*(every [^|]+?)\s*\|\s*[\d.]+\s*\|\s*([\d.e+]+)\s*\|\s*([\d.e+]+)\s*\|",
+                     line)
+        if m:
+            rows.append({"traffic": m[1], "rebuild": m[2], "h100": float(m[3]), "h200": float(m[4])})
+    return rows
+
+
+def hours(seconds: float) -> str:
+    return f"{seconds / 60:.0f} min" if seconds < 5400 else f"{seconds / 3600:.1f} h"
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python benchmarks/icebreaker.py")
+    p.add_argument("--cases", nargs="*", default=["icebreaker-reduced", "icebreaker-reduced-60mm"])
+    p.add_argument("--steps", type=int, default=20)
+    p.add_argument("--precisions", nargs="*", default=["float64", "float32"])
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--full", action="store_true", help="also build the full cases (no steps) and project them")
+    p.add_argument("--out", default=str(RESULTS / "icebreaker"))
+    args = p.parse_args(argv)
+
+    rows = [measure(case, args.steps, prec, args.device) for case in args.cases for prec in args.precisions]
+    full = [measure(case, 0, "float32", "cpu") for case in (["icebreaker", "icebreaker-60mm"] if args.full else [])]
+    lines_roof = roofline() if full else []
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps({"measured": rows, "full": full, "roofline": lines_roof}, indent=2))
+    threads = os.environ.get("ICESPH_THREADS", "the machine's (2 here)")
+    lines = [f"Produced by `python benchmarks/icebreaker.py {' '.join(sys.argv[1:] if argv is None else argv)}` on "
+             f"{args.device}, ICESPH_THREADS = {threads}.", "",
+             "The icebreaker cases as shipped (hull, clamped sheet, water and dry top, hull-ice friction); "
+             "particle-steps/s over the timed steps after three warm-up steps, from t = 0 (the ship short of the "
+             "ice); bytes per particle of every device array of the run (model, two states, solver and neighbour "
+             "list, diagnostics). A run: the case's end time over its time step.", "",
+             "| case | particles | precision | dt [s] | steps a run | timed steps | wall [s] | particle-steps/s | "
+             "bytes per particle | a run at this rate |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        rate = r.get("particle_steps_per_second")
+        run = hours(r["particles"] * r["steps_per_run"] / rate) if rate else ""
+        lines.append(f"| {r['case']} | {r['particles']} | {r['precision']} | {r['dt']:.4g} | {r['steps_per_run']} | "
+                     f"{r.get('steps', '')} | {r.get('wall_seconds', 0):.1f} | {rate:.3g} | "
+                     f"{r['bytes_per_particle']:.0f} | {run} |")
+    if full:
+        lines += ["", "The full cases (float32, built on the CPU and not stepped): particle-steps per speed (the case's "
+                  "end time over its time step, times the particles), memory, and the time per speed and for a "
+                  f"{SPEEDS}-speed sweep at the static GPU estimate (benchmarks/results/gpu_profile.md; an upper "
+                  "bound on speed, not a measurement: no GPU has run them).", "",
+                  "| case | particles | dt [s] | steps a speed | particle-steps a speed | memory [GB] | estimate | "
+                  "H100: a speed | H100: the sweep | H200: a speed |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for r in full:
+            ps = r["particles"] * r["steps_per_run"]
+            for roof in lines_roof:
+                lines.append(f"| {r['case']} | {r['particles']} | {r['dt']:.4g} | {r['steps_per_run']} | {ps:.3g} | "
+                             f"{r['device_bytes'] / 1e9:.2f} | {roof['traffic']}, rebuild {roof['rebuild']} | "
+                             f"{hours(ps / roof['h100'])} | {hours(SPEEDS * ps / roof['h100'])} | "
+                             f"{hours(ps / roof['h200'])} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,154 @@
+"""Validation studies of the icebreaker in level ice, each writing into docs/results/icebreaker/ with its command.
+
+``python -m icesph.cases.icebreaker.study resistance DIR [DIR ...]``: the completed points of the speed
+sweeps in the DIRs (``icesph sweep icebreaker-reduced-60mm --vary setup.speed=... --out DIR``; a run's end
+time may differ from point to point, so one folder a speed is fine) collected into the resistance table and
+the paper's Fig. 18 (``resistance.md``, ``resistance.png``), and for each point its check, its breaking
+measures and its pictures (R(t), plan views, the bow) under ``<case>_v<speed>/``.
+
+``python -m icesph.cases.icebreaker.study far-field DIR [DIR ...]``: how much of each run's step goes to
+ice far from the hull that moves little, from the snapshots inside the resistance window
+(``far_field.md``): the issue's question whether a cheaper far field would pay.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ...config import load_case
+from ...io.timeseries import read_timeseries
+from ...materials import material_from_config
+from ...sweep import PLAN, collect_all
+from ...water import characteristic_length
+from ..studies import RESULTS
+from . import check, details, resistance_window
+
+OUT = RESULTS / "icebreaker"
+
+
+def _points(folders):
+    """(config, run folder) of every completed point of the sweep folders."""
+    import json
+
+    found = []
+    for folder in map(Path, folders):
+        plan = json.loads((folder / PLAN).read_text())
+        for p in plan["points"]:
+            where = folder / p["dir"]
+            summary = where / "summary.json"
+            if summary.is_file() and json.loads(summary.read_text()).get("status") == "completed":
+                found.append((load_case(where / "case.toml"), where))
+    return found
+
+
+def _command() -> str:
+    return f"python -m icesph.cases.icebreaker.study {' '.join(sys.argv[1:])}"
+
+
+def resistance_study(folders, results: Path = OUT) -> list[Path]:
+    results.mkdir(parents=True, exist_ok=True)
+    written = []
+    for path in collect_all(folders):
+        if path.name in ("resistance.md", "resistance.png"):
+            target = results / path.name
+            shutil.copyfile(path, target)
+            if target.suffix == ".md":
+                target.write_text(f"Produced by `{_command()}` (copied from `icesph sweep --collect`).\n\n"
+                                  + target.read_text())
+            written.append(target)
+    for cfg, where in _points(folders):
+        import json
+
+        series = read_timeseries(where / "timeseries.csv")
+        folder = results / f"{cfg.case.name}_v{cfg.setup.speed:g}"
+        folder.mkdir(parents=True, exist_ok=True)
+        wall = json.loads((where / "summary.json").read_text())
+        lines = [f"Produced by `{_command()}` from the run in `{where}` ({wall.get('steps', '?')} steps, "
+                 f"{wall.get('particles', '?')} particles, {wall.get('wall_seconds', 0):.0f} s of wall time, "
+                 f"{wall.get('particle_steps_per_second', 0):.3g} particle-steps/s).", "",
+                 "| check | measured | reference | criterion | pass |", "|---|---|---|---|---|"]
+        for c in check(where, series, cfg):
+            lines.append(f"| {c.name} | {c.measured:.4g} | {c.reference:.4g} | {c.tolerance} | "
+                         f"{'info' if c.info else ('PASS' if c.passed else 'FAIL')} |")
+        lines += ["", *[f"- {d}" for d in details(where, series, cfg)]]
+        (folder / "check.md").write_text("\n".join(lines) + "\n")
+        written.append(folder / "check.md")
+        for png in sorted(where.glob("*.png")):
+            if png.name.startswith(("ice_resistance", "breaking_")):
+                shutil.copyfile(png, folder / png.name)
+                written.append(folder / png.name)
+    return written
+
+
+def far_field(folders, results: Path = OUT, quiet_fraction: float = 0.01) -> Path:
+    """For each completed run: over its snapshots inside the resistance window, the share of the ice, and of
+    the ice's pair work (each particle weighted by its neighbours within 2h, the pair passes' cost), taken by
+    ice that has not yielded and moves slower than ``quiet_fraction`` of the ship, and how far that ice is
+    from the hull (in l_c). The hull's and the clamps' dummy particles are reported apart."""
+    import h5py
+    from scipy.spatial import cKDTree
+
+    rows = []
+    for cfg, where in _points(folders):
+        s, dx = cfg.setup, cfg.numerics.spacing
+        h = cfg.numerics.h_over_dx * dx
+        start, end = resistance_window(cfg)
+        lc = characteristic_length(cfg.material.youngs_modulus, cfg.material.poisson_ratio, s.thickness,
+                                   cfg.water.density, abs(cfg.physics.gravity[2]))
+        acc = []
+        for snap in sorted((where / "snapshots").glob("snap_*.h5")):
+            with h5py.File(snap, "r") as f:
+                t = float(f.attrs["time"])
+                if not (start <= t <= end):
+                    continue
+                x, v, eps, body = f["position"][...], f["velocity"][...], f["plastic_strain"][...], f["body"][...]
+            ice = body < 0
+            ship = body == 0
+            nbr = cKDTree(x).query_ball_point(x[ice], 2.0 * h, return_length=True).astype(float)
+            quiet = (eps[ice] <= 0.0) & (np.linalg.norm(v[ice], axis=1) < quiet_fraction * s.speed)
+            dist = cKDTree(x[ship]).query(x[ice], k=1)[0] / lc
+            acc.append(dict(t=t, ice=ice.mean(), quiet=quiet.mean(), work=nbr[quiet].sum() / nbr.sum(),
+                            far1=(quiet & (dist > 1.0)).mean(), far2=(quiet & (dist > 2.0)).mean(),
+                            near_quiet=float(np.median(dist[quiet])) if quiet.any() else float("nan")))
+        if not acc:
+            continue
+        m = {k: float(np.mean([a[k] for a in acc])) for k in acc[0]}
+        rows.append([cfg.case.name, f"{s.speed:g}", f"{start:.3g}-{end:.3g}", len(acc), f"{m['ice']:.3f}",
+                     f"{m['quiet']:.3f}", f"{m['work']:.3f}", f"{m['far1']:.3f}", f"{m['far2']:.3f}",
+                     f"{m['near_quiet']:.2f}"])
+    from ..studies import write_table
+
+    results.mkdir(parents=True, exist_ok=True)
+    return write_table(
+        results / "far_field.md", "icesph.cases.icebreaker.study",
+        "How much of the icebreaker's step goes to ice that does little. Over the snapshots inside the "
+        f"resistance window: the ice's share of all particles (the rest are the hull's and the clamps' dummy "
+        f"particles); the share of the ice that has not yielded and moves slower than {quiet_fraction:g} V "
+        "('quiet'); the quiet ice's share of the ice's pair work (each particle weighted by its neighbours "
+        "within 2h); the shares of the ice quiet and more than 1 or 2 l_c from the hull; the median distance of "
+        "the quiet ice from the hull.",
+        ["case", "V [m/s]", "window [s]", "snapshots", "ice / all", "quiet / ice", "quiet work / ice work",
+         "quiet, > 1 l_c", "quiet, > 2 l_c", "median distance [l_c]"], rows)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m icesph.cases.icebreaker.study")
+    parser.add_argument("study", choices=["resistance", "far-field"])
+    parser.add_argument("folders", nargs="+", help="sweep folders (icesph sweep --out)")
+    parser.add_argument("--results", default=str(OUT))
+    args = parser.parse_args(argv)
+    if args.study == "resistance":
+        for path in resistance_study(args.folders, Path(args.results)):
+            print(path)
+    else:
+        print(far_field(args.folders, Path(args.results)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

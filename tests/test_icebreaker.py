@@ -77,3 +77,20 @@ def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tm
         row = next(r for r in rows if float(r[0]) == cfg.setup.thickness and float(r[1]) == pytest.approx(cfg.setup.speed))
         assert float(row[3]) == pytest.approx(40.0 + 100.0 * cfg.setup.speed, abs=0.5)
         assert float(row[5]) == pytest.approx(icebreaker.estimates(cfg)["lindqvist"], rel=1e-3)
+
+
+@pytest.mark.parametrize("reduced, full", [("icebreaker-reduced", "icebreaker"),
+                                           ("icebreaker-reduced-60mm", "icebreaker-60mm")])
+def test_reduced_cases_carry_the_paper_ice_and_hull_of_their_full_case(reduced, full):
+    # A reduced case gives up resolution, sheet size and run time (its header says so), never the ice, the
+    # water or the hull: its resistance is compared with the same Lindqvist and Riska figures as the full
+    # case's. The paper's sets: H = 40 mm, rho 879, c = 12.5 kPa; H = 60 mm, rho 864, c = 17 kPa; E = 25 MPa.
+    r, f = load_case(reduced), load_case(full)
+    same = lambda a, b: a.model_dump() == b.model_dump()  # noqa: E731 (pydantic's == also compares which keys were set)
+    assert same(r.material, f.material) and same(r.water, f.water) and same(r.physics, f.physics)
+    assert same(r.setup.ship, f.setup.ship) and r.setup.thickness == f.setup.thickness
+    assert r.setup.friction_coefficient == f.setup.friction_coefficient and r.setup.scale == f.setup.scale
+    paper = {0.04: (879.0, 12.5e3), 0.06: (864.0, 17.0e3)}[r.setup.thickness]
+    assert (r.material.density, r.material.cohesion, r.material.youngs_modulus) == (*paper, 25.0e6)
+    assert r.numerics.spacing == pytest.approx(r.setup.thickness / 2)  # H/2: the coarsest that still bends
+    assert icebreaker.estimates(r) == icebreaker.estimates(f)

@@ -22,7 +22,6 @@ import numpy as np
 
 from ...config import load_case
 from ...io.timeseries import read_timeseries
-from ...materials import material_from_config
 from ...sweep import PLAN, collect_all
 from ...water import characteristic_length
 from ..studies import RESULTS

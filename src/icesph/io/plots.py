@@ -81,13 +81,14 @@ def plot_plastic_strain(run_dir: str | Path, softened_strain: float, figsize=(10
 
 def plot_sheet(run_dir: str | Path, field: str = "deflection", up: int = 2, softened_strain: float | None = None,
                bodies: bool = True, name: str | None = None, snapshot: str | Path | None = None,
-               xlim=None, ylim=None) -> Path | None:
+               xlim=None, ylim=None, section: float | None = None) -> Path | None:
     """``sheet_<field>.png`` for a 3D sheet: a plan view (the top particle of each column of ice, coloured by
     ``field``) above a side view (the ice within one spacing of the section through the sheet's centre,
     across the first horizontal axis), from the last snapshot; bodies in grey. ``field``: ``"deflection"``
     (the displacement along ``up`` [m]) or ``"plastic_strain"`` (saturating at ``softened_strain``).
-    ``snapshot``: that file instead of the last; ``xlim``, ``ylim``: the plan view's window [m].
-    Returns the path, None without a snapshot."""
+    ``snapshot``: that file instead of the last; ``xlim``, ``ylim``: the plan view's window [m]; ``section``:
+    where the side view cuts (default: the centre of the ice's initial extent, which particles thrown far from
+    the sheet do not move). Returns the path, None without a snapshot."""
     import h5py
 
     run_dir = Path(run_dir)
@@ -96,6 +97,7 @@ def plot_sheet(run_dir: str | Path, field: str = "deflection", up: int = 2, soft
         return None
     with h5py.File(snapshot if snapshot is not None else snaps[-1], "r") as f:
         x, body = f["position"][...], f["body"][...]
+        displacement = f["displacement"][...] if "displacement" in f else None
         values = f["displacement"][:, up] if field == "deflection" else f["plastic_strain"][...]
         time = float(f.attrs["time"])
     a, b = [k for k in range(3) if k != up]
@@ -121,9 +123,13 @@ def plot_sheet(run_dir: str | Path, field: str = "deflection", up: int = 2, soft
     ax_plan.set_xlabel(f"{'xyz'[a]} [m]")
     ax_plan.set_ylabel(f"{'xyz'[b]} [m]")
     ax_plan.set_title(f"plan view, t = {time:.4g} s")
-    centre = 0.5 * (x[ice, b].min() + x[ice, b].max())
-    centre = 0.0 if abs(centre) < 1e-12 else centre
-    spacing = np.median(np.diff(np.unique(np.round(xi[:, b], 9)))) if len(xi) > 1 else 1.0
+    x0 = x[ice, b] - (displacement[ice, b] if displacement is not None else 0.0)  # the initial lattice
+    if section is None:
+        centre = 0.5 * (x0.min() + x0.max())
+        centre = 0.0 if abs(centre) < 1e-12 else centre
+    else:
+        centre = float(section)
+    spacing = np.median(np.diff(np.unique(np.round(x0, 9)))) if len(xi) > 1 else 1.0
     cut = np.abs(x[:, b] - centre) < spacing
     if bodies:
         ax_side.scatter(x[cut & ~ice, a], x[cut & ~ice, up], s=2, c="0.6")

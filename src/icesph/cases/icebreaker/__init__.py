@@ -215,6 +215,11 @@ def breaking(run_dir, cfg) -> dict:
     # bilge (deeper than half the draft: only a piece that the hull turned and slid down its side gets there)
     z, bottom = snap["position"][ice, 2], cfg.water.level - s.thickness * cfg.material.density / cfg.water.density
     out["submerged"] = int(np.sum(z < bottom - s.thickness))
+    # particles thrown out of the crushing at the stem: outside the sheet's plan by more than 2h
+    xy, reach = snap["position"][ice, :2], 2.0 * cfg.numerics.h_over_dx * dx
+    out["thrown"] = int(np.sum((xy[:, 0] < -reach) | (xy[:, 0] > s.sheet_length + reach)
+                               | (np.abs(xy[:, 1]) > 0.5 * s.sheet_width + reach)))
+    out["ice"] = int(ice.sum())
     out["at_bilge"] = int(np.sum(z < cfg.water.level - 0.5 * s.ship.draft))
     behind = x0[:, 0] < stem - s.ship.bow_length
     if behind.any():
@@ -265,7 +270,9 @@ def details(run_dir, series, cfg) -> list[str]:
                      f"pieces broken off, median size {b['piece_size_over_lc']:.3g} l_c"
                      + (f", channel {b['channel_over_beam']:.3g} beams wide" if "channel_over_beam" in b else ""))
         lines.append(f"along the hull: {b['submerged']} ice particles pushed more than H below the sheet, "
-                     f"{b['at_bilge']} of them deeper than half the draft (pieces passing under the hull)")
+                     f"{b['at_bilge']} of them deeper than half the draft (pieces passing under the hull); "
+                     f"{b['thrown']} of the {b['ice']} ice particles thrown off the sheet's plan by more than 2h "
+                     f"(single particles squeezed out of the crushing at the stem)")
     return lines
 
 
@@ -294,9 +301,13 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     written.append(save_figure(fig, run_dir / "ice_resistance.png"))
     softened = material_from_config(cfg.material).softened_strain
     snaps = sorted((run_dir / "snapshots").glob("snap_*.h5"))
+    # the sheet and the hull's reach, not the few particles thrown far off (counted in the check's details);
+    # the side view cuts just outside the hull's side, where the broken ice bends down and slides along it
+    sheet_x = (-s.start_gap - 0.5, s.sheet_length + 0.2)
+    sheet_y = (-0.5 * s.sheet_width - 0.2, 0.5 * s.sheet_width + 0.2)
     for k, snap in enumerate(snaps[1:][-4:]):
         path = plot_sheet(run_dir, field="plastic_strain", softened_strain=softened, snapshot=snap,
-                          name=f"breaking_pattern_{k}.png")
+                          name=f"breaking_pattern_{k}.png", xlim=sheet_x, ylim=sheet_y, section=0.6 * s.ship.beam)
         if path is not None:
             written.append(path)
     if snaps:
@@ -308,7 +319,7 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
         for label, xlim in (("bow", (stem - 2.0 * s.ship.bow_length, stem + s.ship.bow_length)),
                             ("stern", (stem - s.ship.length_overall - 1.0, stem - s.ship.length_overall + 2.0))):
             path = plot_sheet(run_dir, field="plastic_strain", softened_strain=softened, xlim=xlim,
-                              ylim=(-half, half), name=f"breaking_{label}.png")
+                              ylim=(-half, half), name=f"breaking_{label}.png", section=0.6 * s.ship.beam)
             if path is not None:
                 written.append(path)
     return written

@@ -1,4 +1,4 @@
-"""``python -m icesph.resistance [--out FILE] [--friction MU]``: the estimates table for the default hull in the
+"""``python -m icesph.resistance [--out FILE] [--friction MU] [--water-density RHO]``: the estimates table for the default hull in the
 reference paper's two ice sets (:func:`icesph.resistance.estimates.paper_estimates`)."""
 
 
@@ -10,11 +10,14 @@ def main(argv=None) -> int:
                                  description="Lindqvist and Riska for the default hull in the paper's two ice sets")
     ap.add_argument("--out", help="write the table (markdown) here as well as printing it")
     ap.add_argument("--friction", type=float, default=0.1, help="hull-ice friction coefficient mu [-]")
+    ap.add_argument("--water-density", type=float, default=1000.0,
+                    help="water density [kg/m^3] (default: the shipped icebreaker cases' model basin, 1000)")
     args = ap.parse_args(argv)
     from .estimates import paper_estimates
 
-    lines, _ = paper_estimates(friction=args.friction)
-    text = "\n".join([f"# produced by: python -m icesph.resistance --friction {args.friction}"
+    lines, _ = paper_estimates(friction=args.friction, water_density=args.water_density)
+    text = "\n".join([f"# produced by: python -m icesph.resistance --friction {args.friction} "
+                      f"--water-density {args.water_density:g}"
                       + (f" --out {args.out}" if args.out else ""), ""] + lines) + "\n"
     print(text, end="")
     if args.out:

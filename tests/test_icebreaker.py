@@ -94,3 +94,21 @@ def test_reduced_cases_carry_the_paper_ice_and_hull_of_their_full_case(reduced, 
     assert (r.material.density, r.material.cohesion, r.material.youngs_modulus) == (*paper, 25.0e6)
     assert r.numerics.spacing == pytest.approx(r.setup.thickness / 2)  # H/2: the coarsest that still bends
     assert icebreaker.estimates(r) == icebreaker.estimates(f)
+
+
+def test_resistance_drift_is_the_change_across_the_window_over_the_mean():
+    # R = 100 + 10 (t - start) N over a 4 s window with noise: it changes by 40 N across the window, whose mean
+    # is 120 N, so the drift is 1/3 (the check calls a run settled below 0.1); a steady R with the same noise
+    # drifts by less than 1% (the fit's slope error: sigma sqrt(12 / (n T^2)) T / R, about 1e-3 here).
+    cfg = load_case("icebreaker-reduced-60mm", ["setup.speed=0.46", "time.end_time=5.87"])
+    start, end = icebreaker.resistance_window(cfg)
+    assert (start, end) == (pytest.approx((0.10 + 1.6) / 0.46), pytest.approx((0.10 + 4.5 - 2 * 0.95) / 0.46))
+    rng = np.random.default_rng(3)
+    t = np.arange(0.0, 5.87, 0.001)
+    climbing = {"time": t, "ship_fx": -(100.0 + 10.0 * np.clip(t - start, 0.0, None) * 4.0 / (end - start)
+                                        + rng.normal(0.0, 5.0, len(t)))}
+    r = icebreaker.resistance(climbing, cfg)
+    assert r["mean"] == pytest.approx(120.0, rel=0.01)
+    assert r["drift"] == pytest.approx(40.0 / 120.0, rel=0.02)
+    steady = {"time": t, "ship_fx": -(100.0 + rng.normal(0.0, 5.0, len(t)))}
+    assert abs(icebreaker.resistance(steady, cfg)["drift"]) < 0.01

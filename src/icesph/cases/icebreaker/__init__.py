@@ -149,8 +149,14 @@ def build(cfg, builder) -> CaseBuild:
 def resistance(series, cfg) -> dict:
     """R = -ship_fx [N] over the window (:func:`resistance_window`): mean, standard error, window."""
     start, end = resistance_window(cfg)
-    out = block_average(series["time"], -series["ship_fx"], start, end, cfg.setup.blocks)
-    out.update(start=start, end=end)
+    t, r = np.asarray(series["time"], float), -np.asarray(series["ship_fx"], float)
+    out = block_average(t, r, start, end, cfg.setup.blocks)
+    out.update(start=start, end=end, drift=float("nan"))
+    sel = (t >= start) & (t <= end)
+    if math.isfinite(out["mean"]) and out["mean"] != 0.0:
+        # the change of R across the window from a straight-line fit, over the mean: block averages tell a
+        # noisy series from a steady one, not a series that still climbs (it only spreads their means)
+        out["drift"] = float(np.polyfit(t[sel], r[sel], 1)[0] * (end - start) / out["mean"])
     return out
 
 
@@ -243,6 +249,8 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
                                0.67 <= r["mean"] / est["lindqvist"] <= 1.5, "N"))
         out.append(CheckResult("standard error of R / R [-]", r["stderr"] / abs(r["mean"]), 0.0,
                                "< 0.1 (the run was long enough)", r["stderr"] < 0.1 * abs(r["mean"])))
+        out.append(CheckResult("change of R across the window / R [-]", r["drift"], 0.0,
+                               "|.| < 0.1 (R has settled)", abs(r["drift"]) < 0.1))
     else:
         start, end = resistance_window(cfg)
         out.append(CheckResult("mean resistance R [N]", float("nan"), est["lindqvist"],
@@ -258,7 +266,8 @@ def details(run_dir, series, cfg) -> list[str]:
     r, est, b = resistance(series, cfg), estimates(cfg), breaking(run_dir, cfg)
     lam = s.scale
     lines = [f"resistance window {r['start']:.4g} to {r['end']:.4g} s (bow entered to end): mean {r['mean']:.4g} N, "
-             f"standard error {r['stderr']:.3g} N over {s.blocks} blocks of {r['samples']} samples",
+             f"standard error {r['stderr']:.3g} N over {s.blocks} blocks of {r['samples']} samples; "
+             f"R changes by {100 * r['drift']:+.1f}% across the window (straight-line fit)",
              f"Lindqvist {est['lindqvist']:.4g} N, Riska {est['riska']:.4g} N (model scale); "
              f"R / Lindqvist = {r['mean'] / est['lindqvist']:.3g}, R / Riska = {r['mean'] / est['riska']:.3g}",
              f"full scale (lambda = {lam:g}): V = {s.speed * math.sqrt(lam):.4g} m/s "

@@ -60,7 +60,11 @@ def mode_velocity(cfg, x: np.ndarray, c0: float) -> np.ndarray:
     m_ = math.sin(KL) + math.sinh(KL)
     n_ = math.cos(KL) + math.cosh(KL)
     q_ = 2.0 * (math.cos(KL) * math.sinh(KL) - math.sin(KL) * math.cosh(KL))
-    return s.velocity_fraction * c0 * (m_ * (np.cos(k * x) - np.cosh(k * x)) - n_ * (np.sin(k * x) - np.sinh(k * x))) / q_
+    # an overflow (a plate far longer than its spacing allows) raises, and the run stops with one line naming
+    # the [setup] numbers (icesph.run.Simulation) instead of starting from an infinite velocity
+    with np.errstate(over="raise", invalid="raise"):
+        return s.velocity_fraction * c0 * (m_ * (np.cos(k * x) - np.cosh(k * x))
+                                           - n_ * (np.sin(k * x) - np.sinh(k * x))) / q_
 
 
 def build(cfg, builder) -> CaseBuild:

@@ -187,24 +187,31 @@ def collect(out: str | Path) -> Path:
     return path
 
 
+def completed_points(folders) -> list[tuple]:
+    """(config, folder) of every completed point of the sweep folders, in their plans' order."""
+    from .config import load_case
+
+    found = []
+    for out in map(Path, folders):
+        for p in json.loads((out / PLAN).read_text())["points"]:
+            where = out / p["dir"]
+            if _status(where) == "completed":
+                found.append((load_case(where / "case.toml"), where))
+    return found
+
+
 def collect_all(folders) -> list[Path]:
     """:func:`collect` each sweep folder, then hand the completed points of each case kind to its module's
     ``collect_sweeps(points, out)`` (points: (config, time series, folder)), writing into the first folder.
     Returns every path written."""
     from .cases.registry import case_module
-    from .config import load_case
     from .io.timeseries import read_timeseries
 
     folders = [Path(f) for f in folders]
     written = [collect(f) for f in folders]
     by_kind: dict[str, list] = {}
-    for out in folders:
-        plan = json.loads((out / PLAN).read_text())
-        for p in plan["points"]:
-            where = out / p["dir"]
-            if _status(where) == "completed":
-                cfg = load_case(where / "case.toml")
-                by_kind.setdefault(cfg.setup.kind, []).append((cfg, read_timeseries(where / "timeseries.csv"), where))
+    for cfg, where in completed_points(folders):
+        by_kind.setdefault(cfg.setup.kind, []).append((cfg, read_timeseries(where / "timeseries.csv"), where))
     for kind, points in by_kind.items():
         module = case_module(kind)
         if hasattr(module, "collect_sweeps"):

@@ -62,12 +62,17 @@ class CheckResult:
     #: does not count towards the case's PASS)
     info: bool = False
 
+    @property
+    def verdict(self) -> str:
+        """``info`` (context), ``PASS`` or ``FAIL``, as tables and the CLI print it."""
+        return "info" if self.info else "PASS" if self.passed else "FAIL"
+
 
 def format_checks(results: list[CheckResult]) -> str:
     lines = [f"{'metric':<36} {'measured':>14} {'reference':>14}  {'tolerance':<22} result"]
     for r in results:
         lines.append(
             f"{r.name:<36} {r.measured:>14.6g} {r.reference:>14.6g}  {r.tolerance:<22} "
-            f"{'info' if r.info else 'PASS' if r.passed else 'FAIL'}"
+            f"{r.verdict}"
         )
     return "\n".join(lines)

@@ -130,7 +130,7 @@ def ice_timestep(cases, cfls, out: Path, device: str, runs: Path, tag: str = "")
                 res = run_case(cfg, where, device=device, progress=False, overwrite=True, plots=False)
             for c in mod.check(where, res.series, cfg):
                 rows.append([name, cfl, res.summary["dt"], c.name, c.measured, c.reference,
-                             "info" if c.info else "PASS" if c.passed else "FAIL", res.summary["wall_seconds"]])
+                             c.verdict, res.summary["wall_seconds"]])
     _write(out, "ice_timestep" + tag, ["case", "cfl", "dt [s]", "metric", "measured", "reference", "result", "wall [s]"],
            rows,
            "The shipped cases at full length with numerics.cfl set: the figures of their "

@@ -14,35 +14,20 @@ ice far from the hull that moves little, from the snapshots inside the resistanc
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from ...config import load_case
 from ...io.timeseries import read_timeseries
-from ...sweep import PLAN, collect_all
+from ...sweep import collect_all, completed_points
 from ...water import characteristic_length
 from ..studies import RESULTS
 from . import check, details, resistance_window
 
 OUT = RESULTS / "icebreaker"
-
-
-def _points(folders):
-    """(config, run folder) of every completed point of the sweep folders."""
-    import json
-
-    found = []
-    for folder in map(Path, folders):
-        plan = json.loads((folder / PLAN).read_text())
-        for p in plan["points"]:
-            where = folder / p["dir"]
-            summary = where / "summary.json"
-            if summary.is_file() and json.loads(summary.read_text()).get("status") == "completed":
-                found.append((load_case(where / "case.toml"), where))
-    return found
 
 
 def _command() -> str:
@@ -60,9 +45,7 @@ def resistance_study(folders, results: Path = OUT) -> list[Path]:
                 target.write_text(f"Produced by `{_command()}` (copied from `icesph sweep --collect`).\n\n"
                                   + target.read_text())
             written.append(target)
-    for cfg, where in _points(folders):
-        import json
-
+    for cfg, where in completed_points(folders):
         series = read_timeseries(where / "timeseries.csv")
         folder = results / f"{cfg.case.name}_v{cfg.setup.speed:g}"
         folder.mkdir(parents=True, exist_ok=True)
@@ -73,7 +56,7 @@ def resistance_study(folders, results: Path = OUT) -> list[Path]:
                  "| check | measured | reference | criterion | pass |", "|---|---|---|---|---|"]
         for c in check(where, series, cfg):
             lines.append(f"| {c.name} | {c.measured:.4g} | {c.reference:.4g} | {c.tolerance} | "
-                         f"{'info' if c.info else ('PASS' if c.passed else 'FAIL')} |")
+                         f"{c.verdict} |")
         lines += ["", *[f"- {d}" for d in details(where, series, cfg)]]
         (folder / "check.md").write_text("\n".join(lines) + "\n")
         written.append(folder / "check.md")
@@ -93,7 +76,7 @@ def far_field(folders, results: Path = OUT, quiet_fraction: float = 0.01) -> Pat
     from scipy.spatial import cKDTree
 
     rows = []
-    for cfg, where in _points(folders):
+    for cfg, where in completed_points(folders):
         s, dx = cfg.setup, cfg.numerics.spacing
         h = cfg.numerics.h_over_dx * dx
         start, end = resistance_window(cfg)

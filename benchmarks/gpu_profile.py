@@ -41,7 +41,9 @@ BANDWIDTH = {"H100 (3.35 TB/s)": 3.35e12, "H200 (4.8 TB/s)": 4.8e12}
 
 #: the kernels of one step over the ice particles, in launch order (the neighbour rebuild's separately)
 ICE_STEP = ["midstep", "rates", "constitutive", "momentum", "check_moved"]
-REBUILD = ["bin_particles", "radix_sort", "clear_table", "find_cell_ranges", "collect_neighbors"]
+REBUILD = ["bin_particles", "radix_sort", "clear_table", "find_cell_ranges", "collect_neighbors", "store_ref"]
+#: the rebuild kernel that a neighbour search does not launch
+NOT_LAUNCHED = {"list": "store_ref", "cells": "collect_neighbors"}
 BODY = ["dummy_stress", "body_impulse"]
 
 
@@ -116,6 +118,8 @@ def main():
     p.add_argument("--case", default="sloping-structure setup.friction_coefficient=0.2",
                    help="label of a specialisation of icesph.integration.cuda_build (without the suffix)")
     p.add_argument("--arch", type=int, default=90)
+    p.add_argument("--search", choices=("list", "cells"), default="list",
+                   help="numerics.neighbor_search of the run (cells: no neighbour table, the pair kernels walk the cells)")
     p.add_argument("--rebuild-interval", type=float, default=10.0,
                    help="steps between neighbour rebuilds for the amortised figure (the worst case, 1, is shown too)")
     p.add_argument("--out", help="output stem (default benchmarks/results/gpu_profile)")
@@ -127,6 +131,11 @@ def main():
     if not specs:
         raise SystemExit(f"no specialisation {args.case!r}; see icesph.integration.cuda_build.case_specialisations")
     spec = specs[0]
+    if args.search != spec.options.neighbor_search:
+        import dataclasses
+
+        spec = dataclasses.replace(spec, options=dataclasses.replace(spec.options, neighbor_search=args.search),
+                                   label=f"{spec.label}, neighbor_search = {args.search}")
     kernels = run_kernels(spec)
     exe = cuobjdump()
     build_dir = Path(tempfile.gettempdir()) / "icesph-gpu-profile"
@@ -144,15 +153,15 @@ def main():
     # of the candidates in the 27 cells around a particle, those within the list's reach
     fractions = {"wp.dot(d, d) < radius_sq": nc["listed"] / (27 * nc["per_cell"])}
     ice = Scenario(listed=nc["listed"], support=nc["support"], per_cell=nc["per_cell"], facts=facts,
-                   fractions=fractions)
+                   fractions=fractions, search=args.search)
     body_facts = dict(facts, **{"i >= solid_count": True, "i < solid_count": False, "i >= strained_count": True,
                                 "i < strained_count": False})
     body = Scenario(listed=nc["listed"], support=nc["support"], per_cell=nc["per_cell"], facts=body_facts,
-                    fractions=fractions)
+                    fractions=fractions, search=args.search)
 
     rows = []
     for name, k in kernels.items():
-        if name in ("energies", "probes", "reset_flag", "body_motion"):
+        if name in ("energies", "probes", "reset_flag", "body_motion", NOT_LAUNCHED[args.search]):
             continue  # diagnostics (every output interval) and one-thread launches
         u = resource_usage(Path(built[k.module.name][args.arch]), exe)
         occ, blocks = occupancy(u.get("REG", 0))
@@ -195,7 +204,7 @@ def main():
 
     lines = [
         f"# Static GPU profile: {spec.label}, sm_{args.arch}", "",
-        "Written by `python benchmarks/gpu_profile.py` (no GPU needed). Registers, stack, local (spill) and "
+        f"Written by `{' '.join(['python', 'benchmarks/gpu_profile.py', *sys.argv[1:]])}` (no GPU needed). Registers, stack, local (spill) and "
         "shared memory from the cubin (`cuobjdump --dump-resource-usage`); occupancy on an H100 from the "
         f"registers alone (65536 per SM, 2048 threads per SM, blocks of {BLOCK_DIM}, allocation in units of "
         "256 per warp); bytes per particle (per hash-table slot for clear_table, per body particle for the "

@@ -37,6 +37,8 @@ class Scenario:
     support: float  # neighbours within the kernel support 2h
     per_cell: float = 0.0  # particles per cell of the neighbour grid
     cells: int = 27
+    search: str = "list"  # how the pair kernels find their neighbours (icesph.neighbors.access)
+    vec_bytes: int = 12  # a position (x_ref of the cell walk)
     facts: dict = field(default_factory=dict)  # source of a condition -> True/False
     fractions: dict = field(default_factory=dict)  # source of a condition -> the fraction of threads taking it
 
@@ -170,6 +172,10 @@ class _Walker:
             src = ast.unparse(it)
             if "nbr_count" in src:
                 return mult * self.s.listed, True
+            if "nbr.groups" in src:  # the access loop (icesph.neighbors.access): one group, or the cells
+                return mult * (self.s.cells if self.s.search == "cells" else 1), False
+            if "nb_span" in src:
+                return mult * (self.s.per_cell if self.s.search == "cells" else self.s.listed), True
             if "cell_end" in src:
                 return mult * self.s.per_cell, False
             try:
@@ -186,6 +192,13 @@ class _Walker:
             st = body[i]
             if isinstance(st, ast.If):
                 v = self.truth(st.test, env, names)
+                if nbr_loop and isinstance(st.body[0], ast.Continue) and ast.unparse(st.test) == "j < 0":
+                    # nb_pick's rejections: the cell walk keeps the candidates within the list's reach
+                    keep = 1.0
+                    if self.s.search == "cells":
+                        keep = self.s.listed / (self.s.cells * self.s.per_cell)
+                    self.block(body[i + 1:], env, arrays, names, mult * keep, nbr_loop=True)
+                    return
                 if nbr_loop and isinstance(st.body[0], ast.Continue) and "support" in ast.unparse(st.test):
                     # the rest of the neighbour loop runs for the neighbours within the support only
                     self.expr(st.test, env, arrays, names, mult)
@@ -217,6 +230,8 @@ class _Walker:
                 self.block(st.body, env, arrays, names, m, nbr_loop=is_nbr)
             elif isinstance(st, ast.While):
                 self.block(st.body, env, arrays, names, mult)
+            elif self.neighbour_access(st, mult):
+                pass
             else:
                 if isinstance(st, ast.Assign) and len(st.targets) == 1 and isinstance(st.targets[0], ast.Name):
                     if isinstance(st.value, (ast.Compare, ast.BoolOp)):
@@ -228,6 +243,33 @@ class _Walker:
                             env.pop(st.targets[0].id, None)
                 self.expr(st, env, arrays, names, mult)
             i += 1
+
+    def neighbour_access(self, st, mult) -> bool:
+        """The reads of a call of :func:`icesph.neighbors.access.neighbor_access`'s functions (which take the
+        neighbour struct, not arrays, so :meth:`call` does not follow them); True if ``st`` is one."""
+        if not (isinstance(st, ast.Assign) and isinstance(st.value, ast.Call)):
+            return False
+        fn = getattr(st.value.func, "id", "")
+        if fn not in ("nb_home", "nb_ref", "nb_span", "nb_pick"):
+            return False
+        t, cells = self.t, self.s.search == "cells"
+        if fn in ("nb_home", "nb_ref"):
+            if cells:
+                t.own_read["nbr.x_ref"] = self.s.vec_bytes
+        elif fn == "nb_span":
+            if cells:  # the cell's start and end in the hash table, shared by the cell's particles
+                for name in ("nbr.cell_start", "nbr.cell_end"):
+                    t.gather_unique[name] = 4
+                    t.gather_count += mult
+            else:
+                t.own_read["nbr.count"] = 4
+        elif cells:  # a candidate: its index in the sorted order and its position at the build
+            for name, size in (("nbr.sorted_index", 4), ("nbr.x_ref", self.s.vec_bytes)):
+                t.gather_unique[name] = size
+                t.gather_count += mult
+        else:  # the particle's row of the table, streamed
+            t.stream_read += 4 * mult
+        return True
 
     @staticmethod
     def returns(body) -> bool:

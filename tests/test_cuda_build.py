@@ -44,6 +44,8 @@ def test_the_enumeration_covers_every_feature_in_both_dimensions_and_precisions(
             assert any(s.options.kernel_correction for s in mine), "kernel correction"
             assert any(hasattr(s.material, "cohesion") for s in mine), "Drucker-Prager"
             assert any(not hasattr(s.material, "cohesion") for s in mine), "linear elastic"
+            assert any(s.options.neighbor_search == "cells" and s.friction_on for s in mine), "cell walk"
+            assert any(s.options.neighbor_search == "cells" and s.options.stress_eps > 0 for s in mine), "cell walk"
 
 
 def test_every_kernel_of_the_shipped_cases_builds_for_cuda():

@@ -8,7 +8,7 @@ import numpy as np
 import warp as wp
 
 from .state import Body, Model
-from .types import mat_type, numpy_dtype, scalar_type, vec_type
+from .types import numpy_dtype, scalar_type, vec_type
 
 __all__ = ["ModelBuilder", "lattice_box", "TooManyParticles", "MAX_PARTICLES"]
 
@@ -184,7 +184,7 @@ class ModelBuilder:
             particle_mass=wp.array(mass.astype(dt), dtype=F, device=device),
             particle_x0=wp.array(x0.astype(dt), dtype=V, device=device),
             particle_rho0=wp.array(np.full(n, rho0, dtype=dt), dtype=F, device=device),
-            particle_stress0=wp.array(stress0.astype(dt), dtype=mat_type(F), device=device),
+            particle_stress0=stress0.astype(dt),
             particle_body=wp.array(body, dtype=wp.int32, device=device),
             particle_load=wp.array(load.astype(dt), dtype=V, device=device),
             particle_normal=wp.array(normals.astype(dt), dtype=V, device=device),

@@ -60,6 +60,7 @@ def solver_options(cfg) -> SolverOptions:
         velocity_gradient=n.velocity_gradient, gravity=tuple(cfg.physics.gravity),
         kernel_correction=n.kernel_correction, neighbor_skin=n.neighbor_skin, water=water_from_config(cfg.water),
         hourglass=n.hourglass, contact_normal=n.contact_normal, max_neighbors=n.max_neighbors or None,
+        neighbor_search=n.neighbor_search,
     )
 
 
@@ -192,6 +193,7 @@ class Simulation:
             getattr(self.state, name).assign(arrays[f"state_{name}"])
         for name, arr in carried.items():
             arr.assign(arrays[name])
+        self.solver.neighbors.restore_cells()
         self.step_count = int(meta["step"])
         self.diagnostics.last_sample_time = float(meta["last_sample_time"])
 

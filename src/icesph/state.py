@@ -104,7 +104,8 @@ class Model:
     dim: 2 (plane strain, per metre of depth) or 3; spacing: initial particle spacing dx [m];
     smoothing_length: h [m]; particle_mass [kg] (per metre in 2D), shape (n,); particle_x0: reference
     positions [m], (n, 3); particle_rho0: reference density [kg/m^3], (n,); particle_stress0: initial stress
-    [Pa], (n, 3, 3) (zero unless the case starts from a prestressed state); particle_body: -1 for the
+    [Pa], (n, 3, 3) (zero unless the case starts from a prestressed state; a numpy array on the host, since
+    only :meth:`state` reads it: 36 bytes per particle in float32 that a run does not hold on the device); particle_body: -1 for the
     deformable solid, else the body index, (n,); particle_load: external load as an acceleration [m/s^2]
     acting while ``load_window`` holds, (n, 3); particle_normal: the outward surface normal of a body particle
     with unilateral (frictionless or Coulomb) contact, zero elsewhere, (n, 3); body_friction: the Coulomb
@@ -125,7 +126,7 @@ class Model:
     particle_mass: wp.array
     particle_x0: wp.array
     particle_rho0: wp.array
-    particle_stress0: wp.array
+    particle_stress0: np.ndarray
     particle_body: wp.array
     particle_load: wp.array
     particle_normal: wp.array
@@ -152,7 +153,7 @@ class Model:
         s = State.allocate(n, F, self.device)
         wp.copy(s.particle_x, self.particle_x0)
         wp.copy(s.particle_rho, self.particle_rho0)
-        wp.copy(s.particle_stress, self.particle_stress0)
+        s.particle_stress.assign(self.particle_stress0)
         if velocity is not None:
             s.particle_v.assign(np.asarray(velocity, dtype=numpy_dtype(F)))
         return s

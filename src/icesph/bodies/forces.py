@@ -22,18 +22,22 @@ import warp as wp
 from ..sph.kernel_function import cubic_spline
 from ..sph.pair import contact_normal_func, pair_terms
 from ..sph.params import sph_params_type
+from ..neighbors.access import neighbor_access, neighbor_struct
 from ..types import mat_type, vec_type
 
 __all__ = ["body_impulse_kernel"]
 
 
 @functools.cache
-def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True, friction_on: bool = False):
+def body_impulse_kernel(dim: int, F, kernel_correction: bool, artificial: bool = True, friction_on: bool = False,
+                        search: str = "list"):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
     _, pair_tensor = pair_terms(F, kernel_correction, artificial)
     contact_normal = contact_normal_func(F)
+    NB = neighbor_struct(F)
+    nb_home, nb_ref, nb_span, nb_pick = neighbor_access(dim, F, search)
 
     @wp.kernel(module="unique", enable_backward=False)
     def body_impulse(
@@ -47,8 +51,7 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True, fri
         friction: wp.array(dtype=V),
         body: wp.array(dtype=wp.int32),
         body_friction: wp.array(dtype=F),
-        nbr_count: wp.array(dtype=wp.int32),
-        nbr_index: wp.array2d(dtype=wp.int32),
+        nbr: NB,
         solid_count: int,
         p: P,
         # outputs
@@ -64,30 +67,36 @@ def body_impulse_kernel(F, kernel_correction: bool, artificial: bool = True, fri
         frictionless = wp.dot(ni, ni) > F(0.0)
         mu = body_friction[body[i]]
         acc = V()
-        for k in range(nbr_count[i]):
-            j = nbr_index[i, k]
-            if j >= solid_count:
-                continue
-            xij = xi - x[j]
-            r2 = wp.dot(xij, xij)
-            if r2 >= p.support_sq:
-                continue
-            r = wp.sqrt(r2)
-            w = F(0.0)
-            if wp.static(artificial):
-                w = kern.w(r, p.inv_h, p.kernel_norm)
-            gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
-            t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
-            fij = mass[j] * (t * gradw)
-            if frictionless:
-                # the same projection as the momentum pass gives the ice (-ni: the push on the body)
-                nc = contact_normal(ni, surface_dir[j], p)
-                q = wp.min(wp.dot(fij, nc), F(0.0))
-                fij = q * nc
-                if wp.static(friction_on):
-                    if mu > F(0.0):
-                        fij = fij + (q * mu) * friction[j]
-            acc += fij
+        nb_ci = nb_home(nbr, i)
+        nb_xri = nb_ref(nbr, i)
+        for nb_g in range(nbr.groups):
+            nb_span_g = nb_span(nbr, i, nb_ci, nb_g)
+            for k in range(nb_span_g[0], nb_span_g[1]):
+                j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)
+                if j < 0:
+                    continue
+                if j >= solid_count:
+                    continue
+                xij = xi - x[j]
+                r2 = wp.dot(xij, xij)
+                if r2 >= p.support_sq:
+                    continue
+                r = wp.sqrt(r2)
+                w = F(0.0)
+                if wp.static(artificial):
+                    w = kern.w(r, p.inv_h, p.kernel_norm)
+                gradw = kern.dwdr(r, p.inv_h, p.kernel_norm) / r * xij
+                t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
+                fij = mass[j] * (t * gradw)
+                if frictionless:
+                    # the same projection as the momentum pass gives the ice (-ni: the push on the body)
+                    nc = contact_normal(ni, surface_dir[j], p)
+                    q = wp.min(wp.dot(fij, nc), F(0.0))
+                    fij = q * nc
+                    if wp.static(friction_on):
+                        if mu > F(0.0):
+                            fij = fij + (q * mu) * friction[j]
+                acc += fij
         impulse[i - solid_count] = impulse[i - solid_count] + (p.dt * mass[i]) * acc
 
     return body_impulse

@@ -14,25 +14,27 @@ import warp as wp
 from ..sph.artificial_stress import artificial_stress_func
 from ..sph.kernel_function import cubic_spline
 from ..sph.params import sph_params_type
+from ..neighbors.access import neighbor_access, neighbor_struct
 from ..types import mat_type, vec_type
 
 __all__ = ["dummy_stress_kernel"]
 
 
 @functools.cache
-def dummy_stress_kernel(dim: int, F):
+def dummy_stress_kernel(dim: int, F, search: str = "list"):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
     art = artificial_stress_func(dim, F)
+    NB = neighbor_struct(F)
+    nb_home, nb_ref, nb_span, nb_pick = neighbor_access(dim, F, search)
 
     @wp.kernel(module="unique", enable_backward=False)
     def dummy_stress(
         tid_offset: int,
         x: wp.array(dtype=V),
         rho: wp.array(dtype=F),
-        nbr_count: wp.array(dtype=wp.int32),
-        nbr_index: wp.array2d(dtype=wp.int32),
+        nbr: NB,
         solid_count: int,
         p: P,
         # outputs
@@ -44,12 +46,18 @@ def dummy_stress_kernel(dim: int, F):
         xi = x[i]
         acc = M()
         wsum = F(0.0)
-        for k in range(nbr_count[i]):
-            j = nbr_index[i, k]
-            if j < solid_count:
-                w = kern.w(wp.length(xi - x[j]), p.inv_h, p.kernel_norm)
-                acc += w * sigma[j]
-                wsum += w
+        nb_ci = nb_home(nbr, i)
+        nb_xri = nb_ref(nbr, i)
+        for nb_g in range(nbr.groups):
+            nb_span_g = nb_span(nbr, i, nb_ci, nb_g)
+            for k in range(nb_span_g[0], nb_span_g[1]):
+                j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)
+                if j < 0:
+                    continue
+                if j < solid_count:
+                    w = kern.w(wp.length(xi - x[j]), p.inv_h, p.kernel_norm)
+                    acc += w * sigma[j]
+                    wsum += w
         s = M()
         if wsum > F(0.0):
             s = acc / wsum

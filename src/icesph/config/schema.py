@@ -254,6 +254,11 @@ class Numerics(Strict):
     contact_normal: Literal["body", "ice"] = Field(
         "body", description="frictionless contact along the body's normal or the ice surface's (docs/design.md)"
     )
+    neighbor_search: Literal["list", "cells"] = Field(
+        "list",
+        description="list: each particle's neighbours stored at a build (fastest on the CPU); cells: found again "
+        "from the cell table by every pair pass (no table: about half the memory in 3D; the same results)",
+    )
 
 
 class Time(Strict):

@@ -8,8 +8,8 @@ carries the hash of its specialisation, so :func:`build_cuda` builds each distin
 The specialisations come from the shipped cases (:func:`case_specialisations`): each case file, with
 the options its solver would run with, in 2D and 3D and in both precisions, plus the settings that the
 shipped cases expose but leave off by default (:data:`VARIANTS`: Coulomb friction on the sloping
-structure, the paper's artificial stress). The 3D variants matter: today's shipped cases are 2D, and
-the rates, constitutive, dummy and neighbour kernels specialise on the dimension.
+structure, the paper's artificial stress, the neighbour search that walks the cells). The 3D variants
+matter: the rates, constitutive, dummy and neighbour kernels specialise on the dimension.
 """
 
 from __future__ import annotations
@@ -27,7 +27,10 @@ __all__ = ["Specialisation", "VARIANTS", "case_specialisations", "run_kernels", 
 #: settings the shipped cases expose but leave off by default: case name -> --set overrides
 VARIANTS = {
     "sloping-structure": [["setup.friction_coefficient=0.2"]],
-    "three-point-bending": [["numerics.artificial_stress_epsilon=0.3"]],
+    "three-point-bending": [["numerics.artificial_stress_epsilon=0.3"],
+                            ["numerics.artificial_stress_epsilon=0.3", "numerics.neighbor_search=cells"]],
+    # the cell walk instead of the stored list (icesph.neighbors.access), with water, friction and a hull
+    "icebreaker": [["numerics.neighbor_search=cells"]],
 }
 
 

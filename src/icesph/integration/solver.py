@@ -63,7 +63,9 @@ class SolverOptions:
     water: the water the ice floats in (:class:`icesph.water.Water`; None: none), which needs gravity;
     hourglass: coefficient zeta of the hourglass control (:mod:`icesph.sph.momentum`; 0: off);
     contact_normal: "body" or "ice", the normal a frictionless contact pushes along
-    (:func:`icesph.sph.pair.contact_normal_func`).
+    (:func:`icesph.sph.pair.contact_normal_func`); neighbor_search: "list" (each particle's neighbours
+    stored at a build) or "cells" (found again from the cell table by every pair pass: no table, the same
+    figures; :mod:`icesph.neighbors.access`).
     """
 
     cfl: float = 0.3
@@ -80,6 +82,7 @@ class SolverOptions:
     water: Water | None = None
     hourglass: float = 0.0
     contact_normal: str = "body"
+    neighbor_search: str = "list"
 
 
 def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0) -> float:
@@ -121,14 +124,16 @@ def step_kernels(dim: int, F, options: SolverOptions, material, *, friction_on: 
     agree. ``friction_on``: whether some body has Coulomb friction (compiled in only then: frictionless
     models pay nothing for it)."""
     artificial = options.stress_eps > 0.0
+    search = options.neighbor_search
     return {
         "midstep": midstep_kernel(F),
-        "rates": rates_kernel(dim, F, options.velocity_gradient, options.kernel_correction, artificial),
+        "rates": rates_kernel(dim, F, options.velocity_gradient, options.kernel_correction, artificial, search),
         "constitutive": constitutive_kernel(dim, F, material.device(F), options.kernel_correction),
-        "dummy_stress": dummy_stress_kernel(dim, F),
-        "momentum": momentum_kernel(F, options.kernel_correction, options.hourglass > 0.0, artificial, friction_on),
+        "dummy_stress": dummy_stress_kernel(dim, F, search),
+        "momentum": momentum_kernel(dim, F, options.kernel_correction, options.hourglass > 0.0, artificial, friction_on,
+                                    search),
         "body_motion": body_motion_kernel(F),
-        "body_impulse": body_impulse_kernel(F, options.kernel_correction, artificial, friction_on),
+        "body_impulse": body_impulse_kernel(dim, F, options.kernel_correction, artificial, friction_on, search),
     }
 
 
@@ -152,8 +157,10 @@ class Solver:
         self.speed_limit = F(mat.p_wave_speed)
 
         skin = options.neighbor_skin * h
-        max_nbr = neighbor_capacity(model, options)
-        self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin)
+        listed = options.neighbor_search == "list"
+        max_nbr = neighbor_capacity(model, options) if listed else 0
+        self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin,
+                                      search=options.neighbor_search)
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
         #: mid-step positions x^n + dt/2 v^{n+1/2}, formed at the start of each step (:mod:`icesph.sph.rates`)
         self.x_mid = wp.zeros(n, dtype=vec_type(F), device=dev)
@@ -256,7 +263,7 @@ class Solver:
         plan.add(
             self._rates, m.particle_count,
             [s_in.particle_x, self.x_mid, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
-             m.particle_body, m.body_velocity, m.particle_normal, self.stress_term, self.art_stress, self.shear_stiffness, nb.count, nb.index,
+             m.particle_body, m.body_velocity, m.particle_normal, self.stress_term, self.art_stress, self.shear_stiffness, nb.access,
              m.solid_count, m.strained_count, params],
             [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction,
              self.shear_stiffness_near, self.surface_dir],
@@ -277,14 +284,14 @@ class Solver:
         nb.add_to_plan(plan, s_out.particle_x)
         plan.add(
             self._dummy, m.dummy_count,
-            [s_out.particle_x, s_out.particle_rho, nb.count, nb.index, m.solid_count, self.params],
+            [s_out.particle_x, s_out.particle_rho, nb.access, m.solid_count, self.params],
             [s_out.particle_stress, self.art_stress, self.stress_term],
             offset=m.strained_count,
         )
         plan.add(
             self._momentum, m.solid_count,
             [s_out.particle_x, s_in.particle_v, s_in.particle_a, s_out.particle_rho, self.stress_term,
-             self.art_stress, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.count, nb.index, s_in.step,
+             self.art_stress, m.particle_mass, self.dry_top, m.particle_load, m.particle_normal, nb.access, s_in.step,
              self.grad_v, self.shear_stiffness_near, m.particle_x0, self.x_mid, self.surface_dir, m.particle_body,
              m.body_velocity, m.body_friction, m.solid_count, m.strained_count, self.F(kick), self.speed_limit,
              self.params],
@@ -295,7 +302,7 @@ class Solver:
             self._body_impulse, m.particle_count - m.solid_count,
             [s_out.particle_x, self.stress_term, self.art_stress,
              m.particle_mass, m.particle_normal, self.surface_dir, self.friction, m.particle_body, m.body_friction,
-             nb.count, nb.index, m.solid_count, params],
+             nb.access, m.solid_count, params],
             [self.body_impulse],
             offset=m.solid_count,
         )

@@ -15,6 +15,10 @@ host round trip, which can be replayed or recorded into a CUDA graph. Pair kerne
 ``overflow`` is set and the host reports it at the next check (the list is then incomplete, so the run
 stops).
 
+With ``search = "cells"`` the list is not collected: the build bins and sorts the particles and keeps
+their positions (``x_ref``), and each pair kernel walks the cells itself with the same tests
+(:mod:`icesph.neighbors.access`). That drops the table, the largest array of a run.
+
 In 2D the positions are ``vec3`` with z = 0 and only the cells of the z = 0 layer are visited.
 """
 
@@ -23,28 +27,18 @@ import functools
 import warp as wp
 
 from ..types import vec_type
+from .access import EMPTY, SEARCHES, cell_funcs, neighbor_struct
 
 __all__ = ["NeighborList", "neighbor_kernels"]
 
-_EMPTY = -1
+_EMPTY = EMPTY
 
 
 @functools.cache
 def _kernels(dim: int, F):
     V = vec_type(F)
 
-    @wp.func
-    def cell_of(x: V, inv_cell: F) -> wp.vec3i:
-        return wp.vec3i(
-            int(wp.floor(x[0] * inv_cell)), int(wp.floor(x[1] * inv_cell)), int(wp.floor(x[2] * inv_cell))
-        )
-
-    @wp.func
-    def hash_cell(c: wp.vec3i, mask: wp.uint32) -> int:
-        hx = wp.uint32(c[0]) * wp.uint32(73856093)
-        hy = wp.uint32(c[1]) * wp.uint32(19349663)
-        hz = wp.uint32(c[2]) * wp.uint32(83492791)
-        return int((hx ^ hy ^ hz) & mask)
+    cell_of, hash_cell = cell_funcs(F)
 
     @wp.kernel(module="unique", enable_backward=False)
     def reset_flag(
@@ -171,25 +165,47 @@ def _kernels(dim: int, F):
             count = max_neighbors
         nbr_count[i] = count
 
-    return reset_flag, check_moved, bin_particles, clear_table, find_cell_ranges, collect_neighbors
+    @wp.kernel(module="unique", enable_backward=False)
+    def store_ref(
+        x: wp.array(dtype=V),
+        rebuild: wp.array(dtype=wp.int32),
+        # outputs
+        x_ref: wp.array(dtype=V),
+    ):
+        # the cell walk (search "cells") bins at and tests against these positions, as collect_neighbors does
+        i = wp.tid()
+        if rebuild[0] == 0:
+            return
+        x_ref[i] = x[i]
+
+    return reset_flag, check_moved, bin_particles, clear_table, find_cell_ranges, collect_neighbors, store_ref
 
 
 class NeighborList:
     """Neighbours within ``radius`` (+ ``skin``) of each of ``n`` particles, rebuilt by :meth:`build`.
 
-    Attributes read by the pair kernels: ``count`` (n,) int32 and ``index`` (n, max_neighbors) int32.
-    ``overflow`` holds 0, or 1 + the index of a particle whose list was cut short.
+    ``search = "list"``: the pair kernels read ``count`` (n,) int32 and ``index`` (n, max_neighbors) int32.
+    ``search = "cells"``: no table; they walk the cell table of the last build (:mod:`icesph.neighbors.access`),
+    ``count`` and ``index`` hold one element and ``max_neighbors`` is ignored. Either way they receive
+    :attr:`access`. ``overflow`` holds 0, or 1 + the index of a particle whose list was cut short.
     """
 
-    def __init__(self, n: int, dim: int, F, radius: float, max_neighbors: int, device, skin: float = 0.0):
+    def __init__(self, n: int, dim: int, F, radius: float, max_neighbors: int, device, skin: float = 0.0,
+                 search: str = "list", table_bits: int | None = None):
+        if search not in SEARCHES:
+            raise ValueError(f"neighbour search must be one of {SEARCHES}, got {search!r}")
         self.n = n
         self.dim = dim
         self.radius = radius
         self.skin = skin
-        self.max_neighbors = max_neighbors
+        self.search = search
+        listed = search == "list"
+        self.max_neighbors = max_neighbors if listed else 0
         self.device = device
         self._F = F
-        table_bits = max(4, (2 * n - 1).bit_length())
+        # slots: the power of two at or above 2n (``table_bits`` given: 2**table_bits, e.g. a small table that
+        # forces hash collisions in a test)
+        table_bits = table_bits or max(4, (2 * n - 1).bit_length())
         self.table_size = 1 << table_bits
         self._table_bits = table_bits
         self._mask = wp.uint32(self.table_size - 1)
@@ -201,8 +217,8 @@ class NeighborList:
         self.sorted_index = wp.zeros(2 * n, dtype=wp.int32, device=device)
         self.cell_start = wp.zeros(self.table_size, dtype=wp.int32, device=device)
         self.cell_end = wp.zeros(self.table_size, dtype=wp.int32, device=device)
-        self.count = wp.zeros(n, dtype=wp.int32, device=device)
-        self.index = wp.zeros((n, max_neighbors), dtype=wp.int32, device=device)
+        self.count = wp.zeros(n if listed else 1, dtype=wp.int32, device=device)
+        self.index = wp.zeros((n, max_neighbors) if listed else (1, 1), dtype=wp.int32, device=device)
         self.overflow = wp.zeros(1, dtype=wp.int32, device=device)
         #: the most neighbours any particle had at a build, before the list was cut to the capacity (on the
         #: CPU, where a build runs on two threads, a diagnostic only: the two halves race on it)
@@ -211,17 +227,32 @@ class NeighborList:
         V = vec_type(F)
         self.x_ref = wp.full(n, value=V(F(1.0e30), F(1.0e30), F(1.0e30)), dtype=V, device=device)
         self._k = _kernels(dim, F)
+        a = neighbor_struct(F)()
+        a.count, a.index, a.x_ref = self.count, self.index, self.x_ref
+        a.sorted_index, a.cell_start, a.cell_end = self.sorted_index, self.cell_start, self.cell_end
+        a.inv_cell, a.reach_sq, a.mask = self._inv_cell, self._reach_sq, self._mask
+        a.groups = 1 if listed else 3 ** dim
+        #: what the pair kernels receive (:func:`icesph.neighbors.access.neighbor_struct`)
+        self.access = a
 
-    def add_to_plan(self, plan, x: wp.array) -> None:
-        """Append the launches of a rebuild from positions ``x`` to a :class:`LaunchPlan`."""
-        reset, moved, bin_particles, clear_table, find_cell_ranges, collect = self._k
+    def _add_binning(self, plan, x: wp.array) -> None:
+        _, _, bin_particles, clear_table, find_cell_ranges, _, _ = self._k
         n = self.n
-        plan.add(reset, 1, [], [self.rebuild])
-        plan.add(moved, n, [x, self.x_ref, self._half_skin_sq], [self.rebuild])
         plan.add(bin_particles, n, [x, self._inv_cell, self._mask, self.rebuild], [self.keys, self.sorted_index])
         plan.add_call(lambda: wp.utils.radix_sort_pairs(self.keys, self.sorted_index, n, end_bit=self._table_bits))
         plan.add(clear_table, self.table_size, [self.rebuild], [self.cell_start, self.cell_end])
         plan.add(find_cell_ranges, n, [self.keys, n, self.rebuild], [self.cell_start, self.cell_end])
+
+    def add_to_plan(self, plan, x: wp.array) -> None:
+        """Append the launches of a rebuild from positions ``x`` to a :class:`LaunchPlan`."""
+        reset, moved, _, _, _, collect, store_ref = self._k
+        n = self.n
+        plan.add(reset, 1, [], [self.rebuild])
+        plan.add(moved, n, [x, self.x_ref, self._half_skin_sq], [self.rebuild])
+        self._add_binning(plan, x)
+        if self.search == "cells":
+            plan.add(store_ref, n, [x, self.rebuild], [self.x_ref])
+            return
         plan.add(
             collect, n,
             [x, self.sorted_index, self.cell_start, self.cell_end, self._inv_cell, self._reach_sq, self._mask,
@@ -229,6 +260,20 @@ class NeighborList:
             [self.count, self.index, self.overflow, self.x_ref, self.peak],
             offset=0,
         )
+
+    def restore_cells(self) -> None:
+        """After ``x_ref`` (and, for the list, ``count`` and ``index``) were restored from a checkpoint: bin
+        the particles at ``x_ref`` again, which gives the cell table of the build that wrote them (the sort
+        is deterministic), so the cell walk resumes bit for bit. The list needs no table between builds."""
+        if self.search != "cells":
+            return
+        from ..integration.launcher import LaunchPlan
+
+        self.rebuild.fill_(1)
+        plan = LaunchPlan(self.device)
+        self._add_binning(plan, self.x_ref)
+        plan.run()
+        self.rebuild.zero_()
 
     @classmethod
     def peak_count(cls, x: wp.array, dim: int, F, radius: float, skin: float = 0.0) -> int:
@@ -254,5 +299,6 @@ class NeighborList:
 
 def neighbor_kernels(dim: int, F) -> dict:
     """The kernels of a neighbour-list rebuild, by name (for the ahead-of-time CUDA build)."""
-    names = ("reset_flag", "check_moved", "bin_particles", "clear_table", "find_cell_ranges", "collect_neighbors")
+    names = ("reset_flag", "check_moved", "bin_particles", "clear_table", "find_cell_ranges", "collect_neighbors",
+             "store_ref")
     return dict(zip(names, _kernels(dim, F)))

@@ -38,6 +38,7 @@ import functools
 
 import warp as wp
 
+from ..neighbors.access import neighbor_access, neighbor_struct
 from ..types import mat_type, vec_type
 from .kernel_function import cubic_spline
 from ..water.forces import water_forces
@@ -48,14 +49,16 @@ __all__ = ["momentum_kernel"]
 
 
 @functools.cache
-def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artificial: bool = True,
-                    friction_on: bool = False):
+def momentum_kernel(dim: int, F, kernel_correction: bool, hourglass: bool = False, artificial: bool = True,
+                    friction_on: bool = False, search: str = "list"):
     V, M = vec_type(F), mat_type(F)
     P = sph_params_type(F)
     kern = cubic_spline(F)
     _, pair_tensor = pair_terms(F, kernel_correction, artificial)
     contact_normal = contact_normal_func(F)
     water_acceleration = water_forces(F)
+    NB = neighbor_struct(F)
+    nb_home, nb_ref, nb_span, nb_pick = neighbor_access(dim, F, search)
 
     @wp.kernel(module="unique", enable_backward=False)
     def momentum(
@@ -70,8 +73,7 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         dry_top: wp.array(dtype=wp.int32),
         load: wp.array(dtype=V),
         normal: wp.array(dtype=V),
-        nbr_count: wp.array(dtype=wp.int32),
-        nbr_index: wp.array2d(dtype=wp.int32),
+        nbr: NB,
         step_in: wp.array(dtype=wp.int32),
         grad_v: wp.array(dtype=M),
         stiffness: wp.array(dtype=F),
@@ -122,64 +124,70 @@ def momentum_kernel(F, kernel_correction: bool, hourglass: bool = False, artific
         push_sum = F(0.0)
         push_n = V()
         push_v = V()
-        for k in range(nbr_count[i]):
-            j = nbr_index[i, k]
-            xij = xi - x[j]
-            r2 = wp.dot(xij, xij)
-            if r2 >= p.support_sq:
-                continue
-            r = wp.sqrt(r2)
-            w = F(0.0)
-            dwdr_r = F(0.0)
-            if wp.static(artificial):
-                w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
-                dwdr_r = dwdr / r
-            else:
-                dwdr_r = kern.dwdr(r, p.inv_h, p.kernel_norm) / r
-            gradw = dwdr_r * xij
-            rhoj = rho[j]
-            t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
-            fij = mass[j] * (t * gradw)
-            if j >= solid_count:
-                nj = contact_normal(normal[j], surface_dir[i], p)
-                if wp.dot(nj, nj) > F(0.0):
-                    # unilateral contact with a body: keep the push along its normal
-                    fn = wp.max(wp.dot(fij, nj), F(0.0))
-                    fij = fn * nj
-                    if wp.static(friction_on):
-                        b = body[j]
-                        mu_b = body_friction[b]
-                        if mu_b > F(0.0) and fn > F(0.0):
-                            mu_push += mu_b * fn
-                            push_sum += fn
-                            push_n += fn * nj
-                            push_v += fn * body_velocity[b]
-            acc += fij
-            if j < strained_count:
-                vij = vi - (v[j] + half_dt * a[j])
-                if wp.static(hourglass):
-                    if gi > F(0.0):
-                        x0ij = x0i - x0[j]
-                        if wp.dot(x0ij, x0ij) < p.support_sq:
-                            # the part of the pair's relative velocity that the two velocity gradients do
-                            # not predict (zero for any quadratic velocity field): a zig-zag (hourglass)
-                            # mode; on the separation the gradients were taken at (half-way through the
-                            # step, see the rates pass), so that it is exactly zero for a linear field
-                            e = vij - (F(0.5) * (li + grad_v[j])) * (xmi - x_mid[j])
-                            # a pair counts as much as its weaker particle is intact: a crack is no hourglass
-                            share = wp.min(gi, stiffness[j]) / gi
-                            hg_rate += (share * mass[j] / rhoj * dwdr_r) * e
-                if j < solid_count:
-                    if p.water_on != 0:
-                        dz = -wp.dot(xij, p.up)
-                        if dz > F(0.5) * p.cell and dz < F(1.5) * p.cell:
-                            if wp.length(-xij - dz * p.up) < F(0.5) * p.cell:
-                                covered = 1
-                    vr = wp.dot(vij, xij)
-                    if vr < F(0.0):
-                        mu = p.h * vr / (r * r + F(0.01) * p.h * p.h)
-                        pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
-                        acc -= (mass[j] * pi_ij) * gradw
+        nb_ci = nb_home(nbr, i)
+        nb_xri = nb_ref(nbr, i)
+        for nb_g in range(nbr.groups):
+            nb_span_g = nb_span(nbr, i, nb_ci, nb_g)
+            for k in range(nb_span_g[0], nb_span_g[1]):
+                j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)
+                if j < 0:
+                    continue
+                xij = xi - x[j]
+                r2 = wp.dot(xij, xij)
+                if r2 >= p.support_sq:
+                    continue
+                r = wp.sqrt(r2)
+                w = F(0.0)
+                dwdr_r = F(0.0)
+                if wp.static(artificial):
+                    w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
+                    dwdr_r = dwdr / r
+                else:
+                    dwdr_r = kern.dwdr(r, p.inv_h, p.kernel_norm) / r
+                gradw = dwdr_r * xij
+                rhoj = rho[j]
+                t = pair_tensor(si, ri, stress_term, art_stress, j, w, p)
+                fij = mass[j] * (t * gradw)
+                if j >= solid_count:
+                    nj = contact_normal(normal[j], surface_dir[i], p)
+                    if wp.dot(nj, nj) > F(0.0):
+                        # unilateral contact with a body: keep the push along its normal
+                        fn = wp.max(wp.dot(fij, nj), F(0.0))
+                        fij = fn * nj
+                        if wp.static(friction_on):
+                            b = body[j]
+                            mu_b = body_friction[b]
+                            if mu_b > F(0.0) and fn > F(0.0):
+                                mu_push += mu_b * fn
+                                push_sum += fn
+                                push_n += fn * nj
+                                push_v += fn * body_velocity[b]
+                acc += fij
+                if j < strained_count:
+                    vij = vi - (v[j] + half_dt * a[j])
+                    if wp.static(hourglass):
+                        if gi > F(0.0):
+                            x0ij = x0i - x0[j]
+                            if wp.dot(x0ij, x0ij) < p.support_sq:
+                                # the part of the pair's relative velocity that the two velocity gradients do
+                                # not predict (zero for any quadratic velocity field): a zig-zag (hourglass)
+                                # mode; on the separation the gradients were taken at (half-way through the
+                                # step, see the rates pass), so that it is exactly zero for a linear field
+                                e = vij - (F(0.5) * (li + grad_v[j])) * (xmi - x_mid[j])
+                                # a pair counts as much as its weaker particle is intact: a crack is no hourglass
+                                share = wp.min(gi, stiffness[j]) / gi
+                                hg_rate += (share * mass[j] / rhoj * dwdr_r) * e
+                    if j < solid_count:
+                        if p.water_on != 0:
+                            dz = -wp.dot(xij, p.up)
+                            if dz > F(0.5) * p.cell and dz < F(1.5) * p.cell:
+                                if wp.length(-xij - dz * p.up) < F(0.5) * p.cell:
+                                    covered = 1
+                        vr = wp.dot(vij, xij)
+                        if vr < F(0.0):
+                            mu = p.h * vr / (r * r + F(0.01) * p.h * p.h)
+                            pi_ij = (-p.visc_alpha * p.sound_speed * mu + p.visc_beta * mu * mu) / (F(0.5) * (rhoi + rhoj))
+                            acc -= (mass[j] * pi_ij) * gradw
         if wp.static(hourglass):
             # accumulate lap(u) of the unpredicted displacement, turning with the particle's spin; the
             # acceleration is 2 zeta G_i / rho_i times it, G_i the shear stiffness particle i has now

@@ -46,6 +46,7 @@ import functools
 
 import warp as wp
 
+from ..neighbors.access import neighbor_access, neighbor_struct
 from ..types import mat_type, vec_type
 from .kernel_function import cubic_spline
 from .pair import contact_normal_func, pair_terms
@@ -88,7 +89,7 @@ def midstep_kernel(F):
 
 
 @functools.cache
-def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial: bool = True):
+def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial: bool = True, search: str = "list"):
     if gradient not in GRADIENTS:
         raise ValueError(f"velocity gradient must be one of {GRADIENTS}, got {gradient!r}")
     V, M = vec_type(F), mat_type(F)
@@ -97,6 +98,8 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
     _, pair_tensor = pair_terms(F, kernel_correction, artificial)
     contact_normal = contact_normal_func(F)
     use_sfdi = gradient == "sfdi"
+    NB = neighbor_struct(F)
+    nb_home, nb_ref, nb_span, nb_pick = neighbor_access(dim, F, search)
 
     @wp.kernel(module="unique", enable_backward=False)
     def rates(
@@ -113,8 +116,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
         stress_term: wp.array(dtype=M),
         art_stress: wp.array(dtype=M),
         stiffness: wp.array(dtype=F),
-        nbr_count: wp.array(dtype=wp.int32),
-        nbr_index: wp.array2d(dtype=wp.int32),
+        nbr: NB,
         solid_count: int,
         strained_count: int,
         p: P,
@@ -154,56 +156,62 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
         g_near = F(0.0)
         if hg_on:
             g_near = stiffness[i]
-        for k in range(nbr_count[i]):
-            j = nbr_index[i, k]
-            # the pair's separation half-way through the step, x + dt/2 v^{n+1/2}: the velocity gradient and
-            # the density rate are then centred in time, as the half-step velocities are (second order)
-            xij = xmi - x_mid[j]
-            r2 = wp.dot(xij, xij)
-            if r2 >= p.support_sq:
-                continue
-            r = wp.sqrt(r2)
-            w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
-            gradw = dwdr / r * xij
-            if hg_on:
-                if j < strained_count:
-                    g_near = wp.min(g_near, stiffness[j])
-                else:
-                    g_near = F(0.0)  # next to a body, whose contact the velocity gradient does not see as strain
-            vj = V()
-            is_solid = j < solid_count
-            if is_solid:
-                vj = v[j] + half_dt * a[j]
-            else:
-                vj = body_velocity[body[j]]
-                nj = normal[j]
-                if i < solid_count:
-                    nj = contact_normal(nj, surface_dir[i], p)
-                if i < solid_count and wp.dot(nj, nj) > F(0.0):
-                    # frictionless, unilateral body: where the pair pushes (the same test as the momentum
-                    # pass, on the stresses it last used), the body moves the ice along its normal only,
-                    # so sliding is no strain; where it would pull, the pair carries no force, so it
-                    # strains nothing either (work and strain energy stay conjugate)
-                    t = pair_tensor(stress_term[i], art_stress[i], stress_term, art_stress, j, w, p)
-                    push = wp.dot(t * gradw, nj) >= F(0.0)
-                    if push:
-                        vj = vi - wp.dot(vi - vj, nj) * nj
+        nb_ci = nb_home(nbr, i)
+        nb_xri = nb_ref(nbr, i)
+        for nb_g in range(nbr.groups):
+            nb_span_g = nb_span(nbr, i, nb_ci, nb_g)
+            for k in range(nb_span_g[0], nb_span_g[1]):
+                j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)
+                if j < 0:
+                    continue
+                # the pair's separation half-way through the step, x + dt/2 v^{n+1/2}: the velocity gradient and
+                # the density rate are then centred in time, as the half-step velocities are (second order)
+                xij = xmi - x_mid[j]
+                r2 = wp.dot(xij, xij)
+                if r2 >= p.support_sq:
+                    continue
+                r = wp.sqrt(r2)
+                w, dwdr = kern.w_dwdr(r, p.inv_h, p.kernel_norm)
+                gradw = dwdr / r * xij
+                if hg_on:
+                    if j < strained_count:
+                        g_near = wp.min(g_near, stiffness[j])
                     else:
-                        vj = vi
-            vol = mass[j] / rho[j]
-            vji = vj - vi
-            drho += vol * wp.dot(-vji, gradw)
-            if wp.static(kernel_correction):
-                bmat += vol * wp.outer(-xij, gradw)
-            if is_solid:
-                xsph += vol * w * vji
-                fullness += vol * gradw
-            if wp.static(use_sfdi):
-                b = -xij * (w / (r * r))
-                lhs += wp.outer(vji, b)
-                nmat += wp.outer(-xij, b)
-            else:
-                lhs += vol * wp.outer(vji, gradw)
+                        g_near = F(0.0)  # next to a body, whose contact the velocity gradient does not see as strain
+                vj = V()
+                is_solid = j < solid_count
+                if is_solid:
+                    vj = v[j] + half_dt * a[j]
+                else:
+                    vj = body_velocity[body[j]]
+                    nj = normal[j]
+                    if i < solid_count:
+                        nj = contact_normal(nj, surface_dir[i], p)
+                    if i < solid_count and wp.dot(nj, nj) > F(0.0):
+                        # frictionless, unilateral body: where the pair pushes (the same test as the momentum
+                        # pass, on the stresses it last used), the body moves the ice along its normal only,
+                        # so sliding is no strain; where it would pull, the pair carries no force, so it
+                        # strains nothing either (work and strain energy stay conjugate)
+                        t = pair_tensor(stress_term[i], art_stress[i], stress_term, art_stress, j, w, p)
+                        push = wp.dot(t * gradw, nj) >= F(0.0)
+                        if push:
+                            vj = vi - wp.dot(vi - vj, nj) * nj
+                        else:
+                            vj = vi
+                vol = mass[j] / rho[j]
+                vji = vj - vi
+                drho += vol * wp.dot(-vji, gradw)
+                if wp.static(kernel_correction):
+                    bmat += vol * wp.outer(-xij, gradw)
+                if is_solid:
+                    xsph += vol * w * vji
+                    fullness += vol * gradw
+                if wp.static(use_sfdi):
+                    b = -xij * (w / (r * r))
+                    lhs += wp.outer(vji, b)
+                    nmat += wp.outer(-xij, b)
+                else:
+                    lhs += vol * wp.outer(vji, gradw)
         g = lhs
         if wp.static(use_sfdi):
             if wp.static(dim == 2):

@@ -1,0 +1,144 @@
+r"""How a pair kernel visits a particle's neighbours: from the stored list, or from the cell table.
+
+Every pair pass of a step (rates, dummy stresses, momentum, body forces) walks particle i's neighbours with
+the same four device functions, so it does not know where they come from:
+
+.. code-block:: python
+
+    ci = nb_home(nbr, i)                  # i's cell at the last build
+    xri = nb_ref(nbr, i)                  # i's position at the last build
+    for g in range(nbr.groups):           # 1 (list) or the 9 / 27 cells around ci
+        span = nb_span(nbr, i, ci, g)
+        for k in range(span[0], span[1]):
+            j = nb_pick(nbr, i, xri, ci, g, k)
+            if j < 0:
+                continue
+            ...                           # the pair (i, j)
+
+``search = "list"`` reads the table that :class:`~icesph.neighbors.NeighborList` filled at its last build
+(``max_neighbors`` int32 per particle: 480 of the 918 bytes per particle of a 3D float32 run).
+``search = "cells"`` keeps no table: each pass walks the cells of the last build again and takes a
+candidate under exactly the tests the list's build applies (not i itself, closer than ``radius + skin`` at
+the build's positions, binned in the visited cell, which tells apart two cells hashed to one slot). The two
+visit the same neighbours in the same order, so a run gives the same figures bit for bit either way; the
+cells trade memory for the candidate tests that every pass repeats (about six candidates per neighbour
+in 3D), which the list pays once per build.
+"""
+
+import functools
+
+import warp as wp
+
+from ..types import vec_type
+
+__all__ = ["SEARCHES", "cell_funcs", "neighbor_struct", "neighbor_access"]
+
+#: the ways a pair kernel can find its neighbours (``numerics.neighbor_search``)
+SEARCHES = ("list", "cells")
+
+EMPTY = -1
+
+
+@functools.cache
+def cell_funcs(F):
+    """``cell_of(x, inv_cell)`` (integer cell coordinates) and ``hash_cell(c, mask)`` (table slot): the one
+    binning rule of the build and of the cell walk."""
+    V = vec_type(F)
+
+    @wp.func
+    def cell_of(x: V, inv_cell: F) -> wp.vec3i:
+        return wp.vec3i(
+            int(wp.floor(x[0] * inv_cell)), int(wp.floor(x[1] * inv_cell)), int(wp.floor(x[2] * inv_cell))
+        )
+
+    @wp.func
+    def hash_cell(c: wp.vec3i, mask: wp.uint32) -> int:
+        hx = wp.uint32(c[0]) * wp.uint32(73856093)
+        hy = wp.uint32(c[1]) * wp.uint32(19349663)
+        hz = wp.uint32(c[2]) * wp.uint32(83492791)
+        return int((hx ^ hy ^ hz) & mask)
+
+    return cell_of, hash_cell
+
+
+@functools.cache
+def neighbor_struct(F):
+    """The Warp struct a pair kernel receives: the list (``count``, ``index``) and the cell table of the
+    last build (``sorted_index``, ``cell_start``, ``cell_end``, ``x_ref``) with its constants. The arrays a
+    search does not read hold one element."""
+    V = vec_type(F)
+
+    @wp.struct
+    class Neighbors:
+        count: wp.array(dtype=wp.int32)
+        index: wp.array2d(dtype=wp.int32)
+        sorted_index: wp.array(dtype=wp.int32)
+        cell_start: wp.array(dtype=wp.int32)
+        cell_end: wp.array(dtype=wp.int32)
+        x_ref: wp.array(dtype=V)
+        inv_cell: F
+        reach_sq: F
+        mask: wp.uint32
+        groups: int
+
+    return Neighbors
+
+
+@functools.cache
+def neighbor_access(dim: int, F, search: str):
+    """``(nb_home, nb_ref, nb_span, nb_pick)`` for ``search`` in :data:`SEARCHES` (see the module text)."""
+    if search not in SEARCHES:
+        raise ValueError(f"neighbour search must be one of {SEARCHES}, got {search!r}")
+    V = vec_type(F)
+    NB = neighbor_struct(F)
+    cells = search == "cells"
+    cell_of, hash_cell = cell_funcs(F)
+
+    @wp.func
+    def group_cell(ci: wp.vec3i, g: int) -> wp.vec3i:
+        # the order of the build's loops: x fastest, then y, then z (2D: the z = 0 layer only)
+        dz = int(0)
+        if wp.static(dim == 3):
+            dz = g / 9 - 1
+        return wp.vec3i(ci[0] + g % 3 - 1, ci[1] + (g / 3) % 3 - 1, ci[2] + dz)
+
+    @wp.func
+    def nb_home(nb: NB, i: int) -> wp.vec3i:
+        if wp.static(cells):
+            return cell_of(nb.x_ref[i], nb.inv_cell)
+        return wp.vec3i(0, 0, 0)
+
+    @wp.func
+    def nb_ref(nb: NB, i: int) -> V:
+        if wp.static(cells):
+            return nb.x_ref[i]
+        return V()
+
+    @wp.func
+    def nb_span(nb: NB, i: int, ci: wp.vec3i, g: int) -> wp.vec2i:
+        if wp.static(cells):
+            slot = hash_cell(group_cell(ci, g), nb.mask)
+            start = nb.cell_start[slot]
+            if start == EMPTY:
+                return wp.vec2i(0, 0)
+            return wp.vec2i(start, nb.cell_end[slot])
+        return wp.vec2i(0, nb.count[i])
+
+    @wp.func
+    def nb_pick(nb: NB, i: int, xri: V, ci: wp.vec3i, g: int, k: int) -> int:
+        if wp.static(cells):
+            j = nb.sorted_index[k]
+            if j == i:
+                return -1
+            xj = nb.x_ref[j]
+            d = xri - xj
+            if not (wp.dot(d, d) < nb.reach_sq):
+                return -1
+            cj = cell_of(xj, nb.inv_cell)
+            c = group_cell(ci, g)
+            if cj[0] != c[0] or cj[1] != c[1] or cj[2] != c[2]:
+                return -1
+            return j
+        return nb.index[i, k]
+
+    return nb_home, nb_ref, nb_span, nb_pick

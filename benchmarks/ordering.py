@@ -1,0 +1,107 @@
+"""How much the order of the particles in memory costs on the CPU (not a test).
+
+A 3D ice block on a frictional floor (the numerics of benchmarks/memory.py), built three times with the
+same particles in three orders, each class (ice, floor) permuted within itself: the builder's lattice
+order (rows, then layers), the Morton order of their cells (icesph.neighbors.ordering), and a random order
+(what a long run of broken, mixed ice tends to, if nothing reorders it). The three are stepped in turn,
+``--rounds`` times, in one invocation, one thread each; medians of particle-steps/s.
+
+    python benchmarks/ordering.py                  # writes benchmarks/results/ordering.{md,json}
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+ORDERS = ("lattice", "morton", "random")
+
+
+def build(order: str, side: int, precision: str, search: str):
+    from icesph.builder import ModelBuilder, lattice_box
+    from icesph.integration import Solver, stable_time_step
+    from icesph.integration.cuda_build import case_specialisations
+    from icesph.neighbors.ordering import morton_order
+    from icesph.state import Body
+
+    spec = next(s for s in case_specialisations(dims=(3,), precisions=(precision,))
+                if s.label.startswith("sloping-structure setup.friction_coefficient"))
+    spec = dataclasses.replace(spec, options=dataclasses.replace(spec.options, neighbor_search=search))
+    dx = 1.0 / side
+    rng = np.random.default_rng(1)
+
+    def ordered(x):
+        if order == "morton":
+            return x[morton_order(x, 2.0 * spec.h_over_dx * dx)]
+        if order == "random":
+            return x[rng.permutation(len(x))]
+        return x
+
+    b = ModelBuilder(dim=3, spacing=dx, h_over_dx=spec.h_over_dx, material=spec.material)
+    b.add_solid(ordered(lattice_box([0, 0, 0], [1, 1, 0.5], dx, 3)))
+    floor = ordered(lattice_box([0, 0, -3 * dx], [1, 1, 0], dx, 3))
+    b.add_body(Body(name="floor", contact="coulomb", friction=0.2), floor, np.tile([0.0, 0.0, 1.0], (len(floor), 1)))
+    model, v0 = b.finalize(device="cpu", precision=precision)
+    solver = Solver(model, spec.options, stable_time_step(model, spec.options.cfl))
+    state = solver.prime(model.state(v0), model.state())
+    return model, solver, state, model.state()
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--side", type=int, default=44, help="particles along the block's side")
+    p.add_argument("--steps", type=int, default=10)
+    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--precision", default="float32")
+    p.add_argument("--search", default="list", choices=("list", "cells"))
+    p.add_argument("--out", help="output stem (default benchmarks/results/ordering)")
+    args = p.parse_args()
+    from icesph._warp import init
+    from icesph.integration.launcher import cpu_threads
+
+    init()
+    runs = {o: list(build(o, args.side, args.precision, args.search)) for o in ORDERS}
+    for r in runs.values():  # warm up
+        _, solver, s, o = r
+        solver.step(s, o)
+        r[2:] = [o, s]
+    rates = {o: [] for o in ORDERS}
+    for _ in range(args.rounds):
+        for order, r in runs.items():
+            model, solver, s, o = r
+            t0 = time.perf_counter()
+            for _ in range(args.steps):
+                solver.step(s, o)
+                s, o = o, s
+            o_ = o
+            rates[order].append(model.particle_count * args.steps / (time.perf_counter() - t0))
+            r[2:] = [s, o_]
+            assert solver.check() == 0
+    n = runs["lattice"][0].particle_count
+    med = {o: float(np.median(v)) for o, v in rates.items()}
+    stem = Path(args.out) if args.out else Path(__file__).parent / "results" / "ordering"
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    cmd = " ".join(["python benchmarks/ordering.py", *[a for a in __import__("sys").argv[1:]]])
+    Path(f"{stem}.json").write_text(json.dumps({"particles": n, "precision": args.precision, "search": args.search,
+                                                "threads": cpu_threads(), "rounds": rates, "median": med},
+                                               indent=2) + "\n")
+    lines = [f"# Particle order and CPU speed: a 3D ice block on a floor, {n} particles, {args.precision}, "
+             f"neighbour search \"{args.search}\"", "",
+             f"Written by `{cmd}` ({cpu_threads()} thread(s), load average "
+             f"{' '.join(Path('/proc/loadavg').read_text().split()[:3])}): the same particles in three orders, "
+             f"stepped in turn, {args.rounds} rounds of {args.steps} steps; medians.", "",
+             "| order | particle-steps/s (median) | rounds | against lattice |", "|---|---|---|---|"]
+    for o in ORDERS:
+        lines.append(f"| {o} | {med[o]:.3g} | {', '.join(f'{v:.3g}' for v in rates[o])} | "
+                     f"{med[o] / med['lattice']:.2f} |")
+    Path(f"{stem}.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -31,16 +31,16 @@ RESULTS = Path(__file__).resolve().parent / "results"
 SPEEDS = 5  # the paper's 1 to 5 kn
 
 
-def measure(case: str, steps: int, precision: str, device: str) -> dict:
+def measure(case: str, steps: int, precision: str, device: str, search: str = "list") -> dict:
     from icesph.config import load_case
     from icesph.memory import device_bytes
     from icesph.run import Simulation
 
-    cfg = load_case(case, [f'numerics.precision="{precision}"'])
+    cfg = load_case(case, [f'numerics.precision="{precision}"', f'numerics.neighbor_search="{search}"'])
     t0 = time.perf_counter()
     sim = Simulation(cfg, device)
     built = time.perf_counter() - t0
-    row = {"case": case, "precision": precision, "particles": sim.model.particle_count,
+    row = {"case": case, "precision": precision, "search": search, "particles": sim.model.particle_count,
            "solid": int(sim.model.solid_count) if hasattr(sim.model, "solid_count") else None,
            "dt": sim.dt, "steps_per_run": int(round(cfg.time.end_time / sim.dt)), "end_time": cfg.time.end_time,
            "build_seconds": built}
@@ -58,9 +58,10 @@ def measure(case: str, steps: int, precision: str, device: str) -> dict:
     return row
 
 
-def roofline() -> list[dict]:
-    """The roofline rows of benchmarks/results/gpu_profile.md: traffic, rebuild, H100 and H200 particle-steps/s."""
-    path = RESULTS / "gpu_profile.md"
+def roofline(search: str = "list") -> list[dict]:
+    """The roofline rows of benchmarks/results/gpu_profile.md (gpu_profile_cells.md for the cell walk):
+    traffic, rebuild, H100 and H200 particle-steps/s."""
+    path = RESULTS / ("gpu_profile_cells.md" if search == "cells" else "gpu_profile.md")
     rows = []
     for line in path.read_text().splitlines():
         m = re.match(r"\|\s*(ideal|no reuse)\s*\|\s*(every [^|]+?)\s*\|\s*[\d.]+\s*\|\s*([\d.e+]+)\s*\|\s*([\d.e+]+)\s*\|",
@@ -81,12 +82,16 @@ def main(argv=None) -> int:
     p.add_argument("--precisions", nargs="*", default=["float64", "float32"])
     p.add_argument("--device", default="cpu")
     p.add_argument("--full", action="store_true", help="also build the full cases (no steps) and project them")
-    p.add_argument("--out", default=str(RESULTS / "icebreaker"))
+    p.add_argument("--search", choices=("list", "cells"), default="list",
+                   help="numerics.neighbor_search of every run (cells: no neighbour table)")
+    p.add_argument("--out", help="output stem (default benchmarks/results/icebreaker, icebreaker_cells with --search cells)")
     args = p.parse_args(argv)
+    args.out = args.out or str(RESULTS / ("icebreaker_cells" if args.search == "cells" else "icebreaker"))
 
-    rows = [measure(case, args.steps, prec, args.device) for case in args.cases for prec in args.precisions]
-    full = [measure(case, 0, "float32", "cpu") for case in (["icebreaker", "icebreaker-60mm"] if args.full else [])]
-    lines_roof = roofline() if full else []
+    rows = [measure(case, args.steps, prec, args.device, args.search) for case in args.cases for prec in args.precisions]
+    full = [measure(case, 0, "float32", "cpu", args.search)
+            for case in (["icebreaker", "icebreaker-60mm"] if args.full else [])]
+    lines_roof = roofline(args.search) if full else []
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps({"measured": rows, "full": full, "roofline": lines_roof}, indent=2))
@@ -96,7 +101,8 @@ def main(argv=None) -> int:
              "The icebreaker cases as shipped (hull, clamped sheet, water and dry top, hull-ice friction); "
              "particle-steps/s over the timed steps after three warm-up steps, from t = 0 (the ship short of the "
              "ice); bytes per particle of every device array of the run (model, two states, solver and neighbour "
-             "list, diagnostics). A run: the case's end time over its time step.", "",
+             f"list, diagnostics). A run: the case's end time over its time step. Neighbour search: "
+             f"`{args.search}`.", "",
              "| case | particles | precision | dt [s] | steps a run | timed steps | wall [s] | particle-steps/s | "
              "bytes per particle | a run at this rate |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -108,7 +114,8 @@ def main(argv=None) -> int:
     if full:
         lines += ["", "The full cases (float32, built on the CPU and not stepped): particle-steps per speed (the case's "
                   "end time over its time step, times the particles), memory, and the time per speed and for a "
-                  f"{SPEEDS}-speed sweep at the static GPU estimate (benchmarks/results/gpu_profile.md; an upper "
+                  f"{SPEEDS}-speed sweep at the static GPU estimate (benchmarks/results/"
+                  f"{'gpu_profile_cells.md' if args.search == 'cells' else 'gpu_profile.md'}; an upper "
                   "bound on speed, not a measurement: no GPU has run them).", "",
                   "| case | particles | dt [s] | steps a speed | particle-steps a speed | memory [GB] | estimate | "
                   "H100: a speed | H100: the sweep | H200: a speed |", "|---|---|---|---|---|---|---|---|---|---|"]

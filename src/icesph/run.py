@@ -163,7 +163,7 @@ class Simulation:
     def _carried(self) -> dict:
         """The solver's arrays that one step leaves for the next (besides the State)."""
         sv, nb = self.solver, self.solver.neighbors
-        return {"correction": sv.correction, "art_stress": sv.art_stress, "stress_term": sv.stress_term,
+        return {"art_stress": sv.art_stress, "stress_term": sv.stress_term,
                 "body_impulse": sv.body_impulse,
                 "dry_top": sv.dry_top, "hourglass": sv.hourglass, "surface_dir": sv.surface_dir,
                 "nbr_count": nb.count, "nbr_index": nb.index, "nbr_x_ref": nb.x_ref}

@@ -164,7 +164,6 @@ class Solver:
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)
         #: mid-step positions x^n + dt/2 v^{n+1/2}, formed at the start of each step (:mod:`icesph.sph.rates`)
         self.x_mid = wp.zeros(n, dtype=vec_type(F), device=dev)
-        self.correction = wp.zeros(n, dtype=mat_type(F), device=dev)
         # arrays of a feature that is off hold one element: the kernels compile their reads out (wp.static) or
         # skip them on the run's switch (p.stress_eps, p.hourglass), so only their argument slots remain
         artificial, hourglass = options.stress_eps > 0.0, options.hourglass > 0.0
@@ -265,13 +264,14 @@ class Solver:
             [s_in.particle_x, self.x_mid, s_in.particle_v, s_in.particle_a, s_in.particle_rho, m.particle_mass,
              m.particle_body, m.body_velocity, m.particle_normal, self.stress_term, self.art_stress, self.shear_stiffness, nb.access,
              m.solid_count, m.strained_count, params],
-            [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.correction,
+            # the correction matrices go where the constitutive pass puts S (icesph.sph.rates)
+            [s_out.particle_x, s_out.particle_v, s_out.particle_rho, self.grad_v, self.stress_term,
              self.shear_stiffness_near, self.surface_dir],
             offset=0,
         )
         plan.add(
             self._constitutive, m.strained_count,
-            [s_in.particle_stress, s_in.particle_eps_p, self.grad_v, s_out.particle_rho, self.correction, params,
+            [s_in.particle_stress, s_in.particle_eps_p, self.grad_v, s_out.particle_rho, self.stress_term, params,
              self._material_params],
             [s_out.particle_stress, s_out.particle_eps_p, self.art_stress, self.shear_stiffness, self.stress_term],
             offset=0,

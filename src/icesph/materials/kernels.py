@@ -4,7 +4,8 @@ The material is a small pure function ``update(sigma, eps_p, grad_v, dt, params)
 the array indexing, so laws never see a neighbour loop. It also forms the artificial stress of each solid
 particle from its new stress, the pair-force term S = sigma B / rho^2 (:mod:`icesph.sph.pair`), and the
 shear stiffness the material has left (for the hourglass control of
-:mod:`icesph.sph.momentum`), which the momentum pass needs.
+:mod:`icesph.sph.momentum`), which the momentum pass needs. The solver passes one array as ``correction``
+and ``stress_term``: each thread reads its particle's B there (written by the rates pass) and writes S over it.
 """
 
 import functools

@@ -39,7 +39,11 @@ since there the velocity gradient leaves out the sliding along the body, which t
 
 A first-order kernel-gradient correction matrix
 :math:`B_i = \left(\sum_j V_j x_{ji} \otimes \nabla_i W_{ij}\right)^{-1}` is formed here too (the
-momentum pass may use it; it is the identity for a full, regular neighbourhood).
+momentum pass may use it; it is the identity for a full, regular neighbourhood). It has no array of its
+own: the solver passes the pair-force terms S as ``correction``, and the constitutive pass turns each
+:math:`B_i` into :math:`S_i = \sigma_i B_i / \rho_i^2`. That is safe within this pass, which reads
+:math:`S_j` of the dummy particles only (for the push test), and :math:`S_i` of particle i itself before it
+writes :math:`B_i` there; it saves 36 bytes per particle in float32.
 """
 
 import functools
@@ -137,9 +141,7 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
             x_out[i] = x[i] + p.dt * vb
             v_out[i] = vb
             if i >= strained_count:
-                if wp.static(kernel_correction):
-                    correction[i] = wp.identity(n=3, dtype=F)  # dummies: their stress enters uncorrected
-                return
+                return  # dummies: their stress enters uncorrected (icesph.boundaries.dummy)
             vi = vb
         else:
             vi = v[i] + half_dt * a[i]

@@ -10,7 +10,8 @@
 # part, and in that last call run:  bash benchmarks/gpu_session.sh
 # It installs into /tmp/pylib, runs the test suite on every device (the tests take cuda:0 when Warp sees
 # one), then the benchmark and the icebreaker's (the measured particle-steps/s beside the static estimate of
-# benchmarks/results/gpu_profile.md), and leaves the logs and results under $OUT. About 8 minutes.
+# benchmarks/results/gpu_profile.md), with the stored list and with the cell walk, and leaves the logs and
+# results under $OUT. About 10 minutes.
 set -euo pipefail
 OUT=${OUT:-/tmp/out}
 STAGE=${STAGE:-/tmp/wheels}
@@ -29,5 +30,9 @@ nvidia-smi --query-gpu=name,memory.total --format=csv >> "$OUT/device.txt" || tr
 timeout 200 python -m pytest -q tests -x -k "cuda" 2>&1 | tail -30 > "$OUT/tests_cuda.txt" || true
 timeout 150 python benchmarks/bench.py --device cuda --precision float32 --sizes 1e5 1e6 4e6 --plate-repeat 1 \
     --out "$OUT/gpu" 2>&1 | tail -20 > "$OUT/bench.txt" || true
-timeout 150 python benchmarks/icebreaker.py --device cuda --steps 500 --out "$OUT/icebreaker" 2>&1 | tail -20 \
-    > "$OUT/icebreaker.txt" || true
+timeout 150 python benchmarks/icebreaker.py --device cuda --steps 500 --precisions float32 --out "$OUT/icebreaker" \
+    2>&1 | tail -20 > "$OUT/icebreaker.txt" || true
+# the cell walk (no neighbour table) against the list on the same GPU: which the GPU prefers decides the
+# default there (benchmarks/results/gpu_profile_cells.md is its static estimate)
+timeout 120 python benchmarks/icebreaker.py --device cuda --steps 500 --precisions float32 --search cells \
+    --out "$OUT/icebreaker_cells" 2>&1 | tail -20 > "$OUT/icebreaker_cells.txt" || true

@@ -141,7 +141,10 @@ def rates_kernel(dim: int, F, gradient: str, kernel_correction: bool, artificial
             x_out[i] = x[i] + p.dt * vb
             v_out[i] = vb
             if i >= strained_count:
-                return  # dummies: their stress enters uncorrected (icesph.boundaries.dummy)
+                # dummies: their stress enters uncorrected (icesph.boundaries.dummy), and they have no velocity
+                # gradient (zero, as allocated; the store also keeps ptxas at 80 registers instead of 96)
+                grad_v[i] = M()
+                return
             vi = vb
         else:
             vi = v[i] + half_dt * a[i]

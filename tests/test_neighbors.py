@@ -52,3 +52,18 @@ def test_peak_count_is_the_brute_force_maximum(dim, device):
     expected = int(np.max(np.sum(d2 < (radius + skin) ** 2, axis=1) - 1))
     got = NeighborList.peak_count(wp.array(x, dtype=vec_type(wp.float64), device=device), dim, wp.float64, radius, skin)
     assert got == expected
+
+
+def test_morton_order_interleaves_the_cell_bits():
+    from icesph.neighbors.ordering import morton_codes, morton_order
+
+    # the cells of a 2x2x2 block: code = x + 2y + 4z; one level up, each 2x2x2 block of blocks the same
+    c = np.array([[x, y, z] for z in range(4) for y in range(4) for x in range(4)], dtype=float)
+    codes = morton_codes(c + 0.5, 1.0)
+    low = (c % 2) @ np.array([1, 2, 4])
+    high = (c // 2) @ np.array([1, 2, 4])
+    assert np.array_equal(codes, low + 8 * high)
+    order = morton_order(c[::-1] + 0.5, 1.0)
+    assert np.array_equal(np.sort(codes)[: 8], morton_codes(c[::-1][order[:8]] + 0.5, 1.0))
+    with pytest.raises(ValueError, match="cells"):
+        morton_codes(np.array([[0.0, 0, 0], [3.0e6, 0, 0]]), 1.0)

@@ -211,7 +211,9 @@ def main():
         "body kernels) counted from each kernel's source (benchmarks/kernel_traffic.py) for an ice particle "
         f"among ice particles, with {nc['listed']:.1f} listed neighbours ({nc['support']:.1f} within 2h; "
         f"table width {nc['width']}), measured on a 3D lattice at h/dx = {spec.h_over_dx:g} and skin "
-        f"{opts.neighbor_skin:g} h. *ideal*: every element a kernel touches read or written once (the "
+        f"{opts.neighbor_skin:g} h" + (f" (the cell walk tests {27 * nc['per_cell']:.0f} candidates a particle in the 27 "
+                                        f"cells, {nc['per_cell']:.1f} per cell)" if args.search == "cells" else "")
+        + ". *ideal*: every element a kernel touches read or written once (the "
         "neighbours' data reused through the caches); *no reuse*: each neighbour gather a 32-byte sector.", "",
         "| kernel | group | registers | stack+local [B] | shared [B] | occupancy (H100) | read [B/particle] | "
         "written [B/particle] | ideal [B] | no reuse [B] | gathers |",

@@ -21,7 +21,7 @@ the same four device functions, so it does not know where they come from:
 candidate under exactly the tests the list's build applies (not i itself, closer than ``radius + skin`` at
 the build's positions, binned in the visited cell, which tells apart two cells hashed to one slot). The two
 visit the same neighbours in the same order, so a run gives the same figures bit for bit either way; the
-cells trade memory for the candidate tests that every pass repeats (about six candidates per neighbour
+cells trade memory for the candidate tests that every pass repeats (about seven candidates per neighbour
 in 3D), which the list pays once per build.
 """
 

@@ -146,3 +146,20 @@ def test_a_resumed_run_that_walks_the_cells_continues_bit_for_bit():
     a, b = straight.state.to_numpy(), resumed.state.to_numpy()
     for key in a:
         assert np.array_equal(a[key], b[key]), key
+
+
+def test_a_neighbour_table_too_large_for_the_free_memory_stops_with_one_line(monkeypatch):
+    # the table of the quick icebreaker is a few MB: with 1 MB "free" the run stops before allocating it,
+    # naming the key and the way out; the cell walk needs no table, so it starts
+    import icesph.integration.solver as solver_module
+    from icesph.errors import CaseError
+
+    monkeypatch.setattr(solver_module, "free_bytes", lambda device: 1_000_000)
+    cfg = load_case("icebreaker", list(case_module("icebreaker").QUICK))
+    with pytest.raises(CaseError) as e:
+        Simulation(cfg)
+    msg = str(e.value)
+    assert msg.startswith("numerics.neighbor_search = 'list': the neighbour table of 7944 particles")
+    assert "0.001 GB free" in msg and "numerics.neighbor_search = 'cells'" in msg
+    cells = load_case("icebreaker", list(case_module("icebreaker").QUICK) + ["numerics.neighbor_search=cells"])
+    assert Simulation(cells).solver.neighbors.index.shape == (1, 1)

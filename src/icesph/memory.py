@@ -8,9 +8,30 @@ sum per particle.
 
 from __future__ import annotations
 
+import os
+
 import warp as wp
 
-__all__ = ["device_arrays", "device_bytes"]
+__all__ = ["device_arrays", "device_bytes", "free_bytes"]
+
+
+def free_bytes(device) -> int | None:
+    """The memory a run may still allocate on ``device`` [bytes]: a GPU's free memory, or on the CPU the
+    kernel's estimate of the memory available without swapping (``MemAvailable``); None where unknown."""
+    dev = wp.get_device(device)
+    if dev.is_cuda:
+        return int(dev.free_memory)
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
 
 
 def device_arrays(roots: dict, max_depth: int = 4) -> dict[str, int]:

@@ -28,6 +28,7 @@ from .diagnostics import Diagnostics
 from .bodies import add_bodies
 from .errors import CaseError, InstabilityError, OutputError, RunInterrupted
 from .integration import Solver, SolverOptions, stable_time_step
+from .integration.solver import NeighborTableTooLarge
 from .io.atomic import atomic_write_json, atomic_write_text
 from .io.checkpoint import CHECKPOINT, read_checkpoint, write_checkpoint
 from .io.plots import plot_run
@@ -124,7 +125,14 @@ class Simulation:
         if not (math.isfinite(self.dt) and self.dt > 0 and cfg.time.end_time / self.dt < 2**62):
             raise CaseError(f"the time step is {self.dt!r} s for an end time of {cfg.time.end_time!r} s: check "
                             f"material.youngs_modulus, material.density and numerics.spacing")
-        self.solver = Solver(self.model, self.options, self.dt)
+        try:
+            self.solver = Solver(self.model, self.options, self.dt)
+        except NeighborTableTooLarge as e:
+            raise CaseError(
+                f"numerics.neighbor_search = 'list': {e}; expected a table within half of that. Set "
+                f"numerics.neighbor_search = 'cells' (no table: less than half the memory in 3D, the same "
+                f"results), a smaller numerics.max_neighbors, or fewer particles"
+            ) from None
         first = self.model.state(velocity)
         self.state = self.solver.prime(first, self.model.state())
         self.spare = first

@@ -34,6 +34,7 @@ from ..bodies.forces import body_impulse_kernel
 from ..bodies.motion import body_motion_kernel
 from ..boundaries.dummy import dummy_stress_kernel
 from ..materials.kernels import constitutive_kernel
+from ..memory import free_bytes
 from ..neighbors import NeighborList
 from ..sph.kernel_function import kernel_normalisation, kernel_value
 from ..sph.momentum import momentum_kernel
@@ -44,7 +45,21 @@ from ..types import mat_type, vec_type
 from ..water.forces import Water, up_axis
 from .launcher import LaunchPlan
 
-__all__ = ["Solver", "SolverOptions", "neighbor_capacity", "stable_time_step", "step_kernels"]
+__all__ = ["NeighborTableTooLarge", "Solver", "SolverOptions", "neighbor_capacity", "stable_time_step",
+           "step_kernels"]
+
+
+class NeighborTableTooLarge(MemoryError):
+    """The neighbour table of ``search = "list"`` would not fit in the device's free memory."""
+
+    def __init__(self, particles: int, width: int, table_bytes: int, free: int, device: str):
+        self.particles, self.width, self.table_bytes, self.free, self.device = particles, width, table_bytes, free, device
+        super().__init__(f"the neighbour table of {particles} particles x {width} entries takes "
+                         f"{table_bytes / 1e9:.3g} GB, and {device} has {free / 1e9:.3g} GB free")
+
+
+#: the share of the free memory the neighbour table may take (the rest of a run needs about as much again)
+TABLE_SHARE = 0.5
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -159,6 +174,11 @@ class Solver:
         skin = options.neighbor_skin * h
         listed = options.neighbor_search == "list"
         max_nbr = neighbor_capacity(model, options) if listed else 0
+        if listed:  # say so before allocating, rather than fail inside an allocation
+            free = free_bytes(dev)
+            table = 4 * n * max_nbr
+            if free is not None and table > TABLE_SHARE * free:
+                raise NeighborTableTooLarge(n, max_nbr, table, free, str(dev))
         self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin,
                                       search=options.neighbor_search)
         self.grad_v = wp.zeros(n, dtype=mat_type(F), device=dev)

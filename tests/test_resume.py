@@ -215,3 +215,54 @@ def test_checkpoint_of_an_older_version_is_refused_with_what_it_lacks():
     del arrays["hourglass"]
     with pytest.raises(OutputError, match="lacks hourglass: it was written by an older icesph"):
         sim.restore(arrays, sim.checkpoint_meta())
+
+
+def test_a_resumed_run_with_hourglass_control_and_softening_continues_bit_for_bit():
+    # the hourglass control reads each particle's shear stiffness of the last step, which softening changes:
+    # a checkpoint must carry it (the three-point bend yields from about step 5500 of its quick form)
+    from icesph.cases.registry import case_module
+    from icesph.run import Simulation
+
+    def run(steps):
+        cfg = load_case("three-point-bending", list(case_module("three-point-bending").QUICK) + ["numerics.hourglass=2.0"])
+        sim = Simulation(cfg)
+        sim.advance(steps)
+        return sim
+
+    straight, first = run(6500), run(5500)
+    assert (first.state.particle_eps_p.numpy() > 0).sum() > 0, "nothing yielded before the checkpoint"
+    resumed = run(0)
+    resumed.restore(first.checkpoint_arrays(), first.checkpoint_meta())
+    resumed.advance(1000)
+    a, b = straight.state.to_numpy(), resumed.state.to_numpy()
+    for key in a:
+        assert np.array_equal(a[key], b[key]), key
+
+
+@pytest.mark.parametrize("hourglass", [0.0, 2.0])
+def test_a_checkpoint_without_the_shear_stiffness_resumes_only_where_nothing_reads_it(hourglass):
+    # checkpoints written before the shear stiffness was carried: fine with the hourglass control off (the
+    # shipped 3D ice cases), refused with one line where the control would read a stale stiffness
+    from icesph.cases.registry import case_module
+    from icesph.run import Simulation
+
+    def run(steps):
+        cfg = load_case("three-point-bending", list(case_module("three-point-bending").QUICK)
+                        + [f"numerics.hourglass={hourglass}"])
+        sim = Simulation(cfg)
+        sim.advance(steps)
+        return sim
+
+    first = run(200)
+    arrays = first.checkpoint_arrays()
+    del arrays["shear_stiffness"]
+    resumed = run(0)
+    if hourglass:
+        with pytest.raises(OutputError, match="lacks shear_stiffness"):
+            resumed.restore(arrays, first.checkpoint_meta())
+        return
+    resumed.restore(arrays, first.checkpoint_meta())
+    resumed.advance(100)
+    first.advance(100)
+    for key, value in first.state.to_numpy().items():
+        assert np.array_equal(value, resumed.state.to_numpy()[key]), key

@@ -171,7 +171,7 @@ class Simulation:
     def _carried(self) -> dict:
         """The solver's arrays that one step leaves for the next (besides the State)."""
         sv, nb = self.solver, self.solver.neighbors
-        return {"art_stress": sv.art_stress, "stress_term": sv.stress_term,
+        return {"art_stress": sv.art_stress, "stress_term": sv.stress_term, "shear_stiffness": sv.shear_stiffness,
                 "body_impulse": sv.body_impulse,
                 "dry_top": sv.dry_top, "hourglass": sv.hourglass, "surface_dir": sv.surface_dir,
                 "nbr_count": nb.count, "nbr_index": nb.index, "nbr_x_ref": nb.x_ref}
@@ -188,10 +188,13 @@ class Simulation:
                 f"dt = {float(meta['dt'])!r} s, the case has {self.model.particle_count} and {self.dt!r} s"
             )
         carried = self._carried()
-        missing = sorted(set(carried) - set(arrays))
+        # a checkpoint from before the shear stiffness was carried resumes where the hourglass control is off
+        # (its array is then a one-element placeholder, with nothing to restore)
+        missing = sorted(k for k in set(carried) - set(arrays) if not (k == "shear_stiffness" and carried[k].size == 1))
         if missing:
             raise OutputError(f"the checkpoint lacks {', '.join(missing)}: it was written by an older icesph; "
                               f"run the case again instead of resuming it")
+        carried = {k: v for k, v in carried.items() if k in arrays}
         for name, arr in carried.items():
             want = arr.numpy().shape
             if tuple(arrays[name].shape) != want:  # e.g. a neighbour table of another width

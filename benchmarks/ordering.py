@@ -7,6 +7,12 @@ order (rows, then layers), the Morton order of their cells (icesph.neighbors.ord
 ``--rounds`` times, in one invocation, one thread each; medians of particle-steps/s.
 
     python benchmarks/ordering.py                  # writes benchmarks/results/ordering.{md,json}
+    python benchmarks/ordering.py --runs runs/ib60/v*   # also: how far runs of a sweep mixed their ice
+
+With ``--runs`` it also measures how much the order of completed runs degraded: between the first and the
+last snapshot of each point, the share of the ice's neighbour pairs (closer than 2h + skin) that are new,
+and the share whose distance in memory (index gap) exceeds every gap of the first snapshot's pairs. Those
+pairs are what a reorder could make local again.
 """
 
 from __future__ import annotations
@@ -52,6 +58,36 @@ def build(order: str, side: int, precision: str, search: str):
     return model, solver, state, model.state()
 
 
+def mixing(folders) -> list[dict]:
+    """For each completed point of the sweep ``folders``: its ice's neighbour pairs at the first and the last
+    snapshot, the share of new pairs and of pairs farther apart in memory than any at the start."""
+    import h5py
+    from scipy.spatial import cKDTree
+
+    from icesph.sweep import completed_points
+
+    rows = []
+    for cfg, where in completed_points(folders):
+        snaps = sorted((where / "snapshots").glob("snap_*.h5"))
+        n = cfg.numerics
+        reach = (2.0 + n.neighbor_skin) * n.h_over_dx * n.spacing
+
+        def pairs(path):
+            with h5py.File(path) as h:
+                x, body = h["position"][...], h["body"][...]
+            ice = np.nonzero(body < 0)[0]
+            return ice[cKDTree(x[ice]).query_pairs(reach, output_type="ndarray")]
+
+        first, last = pairs(snaps[0]), pairs(snaps[-1])
+        gap0, gap1 = np.abs(first[:, 1] - first[:, 0]), np.abs(last[:, 1] - last[:, 0])
+        old = set(map(tuple, np.sort(first, axis=1)))
+        new = sum(1 for p in map(tuple, np.sort(last, axis=1)) if p not in old)
+        rows.append({"run": str(where), "pairs_first": int(len(first)), "pairs_last": int(len(last)), "new": new / len(last),
+                     "far": float(np.mean(gap1 > gap0.max())),
+                     "median_gap": [float(np.median(gap0)), float(np.median(gap1))]})
+    return rows
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--side", type=int, default=44, help="particles along the block's side")
@@ -59,6 +95,7 @@ def main():
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--precision", default="float32")
     p.add_argument("--search", default="list", choices=("list", "cells"))
+    p.add_argument("--runs", nargs="*", default=[], help="sweep folders whose runs' mixing to measure")
     p.add_argument("--out", help="output stem (default benchmarks/results/ordering)")
     args = p.parse_args()
     from icesph._warp import init
@@ -87,9 +124,10 @@ def main():
     stem = Path(args.out) if args.out else Path(__file__).parent / "results" / "ordering"
     stem.parent.mkdir(parents=True, exist_ok=True)
     cmd = " ".join(["python benchmarks/ordering.py", *[a for a in __import__("sys").argv[1:]]])
+    mixed = mixing(args.runs)
     Path(f"{stem}.json").write_text(json.dumps({"particles": n, "precision": args.precision, "search": args.search,
-                                                "threads": cpu_threads(), "rounds": rates, "median": med},
-                                               indent=2) + "\n")
+                                                "threads": cpu_threads(), "rounds": rates, "median": med,
+                                                "mixing": mixed}, indent=2) + "\n")
     lines = [f"# Particle order and CPU speed: a 3D ice block on a floor, {n} particles, {args.precision}, "
              f"neighbour search \"{args.search}\"", "",
              f"Written by `{cmd}` ({cpu_threads()} thread(s), load average "
@@ -99,6 +137,13 @@ def main():
     for o in ORDERS:
         lines.append(f"| {o} | {med[o]:.3g} | {', '.join(f'{v:.3g}' for v in rates[o])} | "
                      f"{med[o] / med['lattice']:.2f} |")
+    if mixed:
+        lines += ["", "How far the runs mixed their ice (first against last snapshot; pairs closer than 2h + skin):",
+                  "", "| run | ice pairs, first | ice pairs, last | new pairs | pairs farther apart in memory than "
+                  "any at the start | median index gap, first / last |", "|---|---|---|---|---|---|"]
+        for r in mixed:
+            lines.append(f"| {r['run']} | {r['pairs_first']} | {r['pairs_last']} | {r['new']:.1%} | {r['far']:.1%} | "
+                         f"{r['median_gap'][0]:.0f} / {r['median_gap'][1]:.0f} |")
     Path(f"{stem}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -120,7 +120,7 @@ def block(device: str, target: float, precision: str, steps: int | None, dim: in
     dt = stable_time_step(model, opts.cfl)
     solver = Solver(model, opts, dt)
     s0 = model.state(v0)
-    s = solver.prime(s0, model.state())
+    s = solver.prime(s0, model.state(like=s0))
     o = s0
     solver.step(s, o)
     s, o = o, s

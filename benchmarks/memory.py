@@ -43,8 +43,8 @@ def build(precision: str, side: int, search: str = "list"):
     model, v0 = b.finalize(device="cpu", precision=precision)
     dt = stable_time_step(model, spec.options.cfl)
     solver = Solver(model, spec.options, dt)
-    state = solver.prime(model.state(v0), model.state())
-    spare = model.state()
+    spare = model.state(v0)  # the two states of a run, as icesph.run.Simulation makes them
+    state = solver.prime(spare, model.state(like=spare))
     diagnostics = Diagnostics(model, [], solver.body_impulse)
     return spec, model, solver, state, spare, diagnostics
 

@@ -54,8 +54,8 @@ def build(order: str, side: int, precision: str, search: str):
     b.add_body(Body(name="floor", contact="coulomb", friction=0.2), floor, np.tile([0.0, 0.0, 1.0], (len(floor), 1)))
     model, v0 = b.finalize(device="cpu", precision=precision)
     solver = Solver(model, spec.options, stable_time_step(model, spec.options.cfl))
-    state = solver.prime(model.state(v0), model.state())
-    return model, solver, state, model.state()
+    spare = model.state(v0)
+    return model, solver, solver.prime(spare, model.state(like=spare)), spare
 
 
 def mixing(folders) -> list[dict]:

@@ -186,7 +186,9 @@ class ModelBuilder:
             particle_rho0=wp.array(np.full(n, rho0, dtype=dt), dtype=F, device=device),
             particle_stress0=stress0.astype(dt),
             particle_body=wp.array(body, dtype=wp.int32, device=device),
-            particle_load=wp.array(load.astype(dt), dtype=V, device=device),
+            # without loads one element: the window stays (0, 0), which never holds at t = step dt > 0, so the
+            # momentum pass never reads it (12 bytes per particle in float32)
+            particle_load=wp.array((load if self._loads else np.zeros((1, 3))).astype(dt), dtype=V, device=device),
             particle_normal=wp.array(normals.astype(dt), dtype=V, device=device),
             body_velocity=wp.array(body_v.astype(dt), dtype=V, device=device),
             body_friction=wp.array(np.array([b.friction for b in self.bodies] or [0.0], dtype=dt), dtype=F,

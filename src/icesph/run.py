@@ -134,7 +134,7 @@ class Simulation:
                 f"results), a smaller numerics.max_neighbors, or fewer particles"
             ) from None
         first = self.model.state(velocity)
-        self.state = self.solver.prime(first, self.model.state())
+        self.state = self.solver.prime(first, self.model.state(like=first))
         self.spare = first
         self.diagnostics = Diagnostics(self.model, self.build.probes, self.solver.body_impulse, self.build.monitors)
         self.step_count = 0

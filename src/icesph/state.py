@@ -107,7 +107,7 @@ class Model:
     [Pa], (n, 3, 3) (zero unless the case starts from a prestressed state; a numpy array on the host, since
     only :meth:`state` reads it: 36 bytes per particle in float32 that a run does not hold on the device); particle_body: -1 for the
     deformable solid, else the body index, (n,); particle_load: external load as an acceleration [m/s^2]
-    acting while ``load_window`` holds, (n, 3); particle_normal: the outward surface normal of a body particle
+    acting while ``load_window`` holds, (n, 3) (one element for a model without loads); particle_normal: the outward surface normal of a body particle
     with unilateral (frictionless or Coulomb) contact, zero elsewhere, (n, 3); body_friction: the Coulomb
     friction coefficient of each body, (bodies,); body_velocity: the bodies' velocities in the current step [m/s],
     (bodies, 3), set from their velocity histories ``body_motion_*`` (rows ``start[b]:start[b+1]``).
@@ -146,14 +146,17 @@ class Model:
     def dummy_count(self) -> int:
         return self.particle_count - self.strained_count
 
-    def state(self, velocity: np.ndarray | None = None) -> State:
-        """A new state at the reference configuration with the initial stress, at rest unless ``velocity`` (n, 3) is given."""
+    def state(self, velocity: np.ndarray | None = None, like: State | None = None) -> State:
+        """A new state at the reference configuration with the initial stress, at rest unless ``velocity`` (n, 3)
+        is given. With ``like``: the step's partner of that state, which shares its in-place fields
+        (:data:`State.IN_PLACE`) and leaves them as they are."""
         F = self.scalar
         n = self.particle_count
-        s = State.allocate(n, F, self.device)
-        wp.copy(s.particle_x, self.particle_x0)
+        s = State.allocate(n, F, self.device, like=like)
         wp.copy(s.particle_rho, self.particle_rho0)
-        s.particle_stress.assign(self.particle_stress0)
+        if like is None:
+            wp.copy(s.particle_x, self.particle_x0)
+            s.particle_stress.assign(self.particle_stress0)
         if velocity is not None:
             s.particle_v.assign(np.asarray(velocity, dtype=numpy_dtype(F)))
         return s
@@ -180,22 +183,35 @@ class State:
 
     FIELDS = ("particle_x", "particle_v", "particle_a", "particle_rho", "particle_stress", "particle_eps_p", "step")
 
+    #: fields that every kernel of a step reads and writes at the thread's own particle only, so the two states
+    #: of a run may share them (the step updates them in place: 52 bytes per particle in float32): the
+    #: positions (the pair passes read the neighbours' at the mid step or after the update), the stress (the
+    #: pair passes read S, not sigma) and the plastic strain. Velocity, acceleration and density are read at
+    #: the neighbours while the new ones are written, so each state has its own.
+    IN_PLACE = ("particle_x", "particle_stress", "particle_eps_p")
+
     @classmethod
-    def allocate(cls, n: int, F, device) -> State:
+    def allocate(cls, n: int, F, device, like: State | None = None) -> State:
+        """Zeroed arrays; with ``like``, its :data:`IN_PLACE` arrays instead of new ones."""
         V, M = vec_type(F), mat_type(F)
+        def own(name, dtype):
+            return getattr(like, name) if like is not None else wp.zeros(n, dtype=dtype, device=device)
+
         return cls(
-            particle_x=wp.zeros(n, dtype=V, device=device),
+            particle_x=own("particle_x", V),
             particle_v=wp.zeros(n, dtype=V, device=device),
             particle_a=wp.zeros(n, dtype=V, device=device),
             particle_rho=wp.zeros(n, dtype=F, device=device),
-            particle_stress=wp.zeros(n, dtype=M, device=device),
-            particle_eps_p=wp.zeros(n, dtype=F, device=device),
+            particle_stress=own("particle_stress", M),
+            particle_eps_p=own("particle_eps_p", F),
             step=wp.zeros(1, dtype=wp.int32, device=device),
         )
 
     def copy_from(self, other: State) -> None:
         for name in self.FIELDS:
-            wp.copy(getattr(self, name), getattr(other, name))
+            dst, src = getattr(self, name), getattr(other, name)
+            if dst is not src:
+                wp.copy(dst, src)
 
     def to_numpy(self) -> dict[str, np.ndarray]:
         return {name: getattr(self, name).numpy() for name in self.FIELDS}

@@ -257,7 +257,7 @@ class Numerics(Strict):
     neighbor_search: Literal["list", "cells"] = Field(
         "list",
         description="list: each particle's neighbours stored at a build (fastest on the CPU); cells: found again "
-        "from the cell table by every pair pass (no table: about half the memory in 3D; the same results)",
+        "from the cell table by every pair pass (no table: under half the memory in 3D; the same results)",
     )
 
 

@@ -16,7 +16,7 @@ the same four device functions, so it does not know where they come from:
             ...                           # the pair (i, j)
 
 ``search = "list"`` reads the table that :class:`~icesph.neighbors.NeighborList` filled at its last build
-(``max_neighbors`` int32 per particle: 480 of the 918 bytes per particle of a 3D float32 run).
+(``max_neighbors`` int32 per particle: 480 of the 782 bytes per particle of a 3D float32 run).
 ``search = "cells"`` keeps no table: each pass walks the cells of the last build again and takes a
 candidate under exactly the tests the list's build applies (not i itself, closer than ``radius + skin`` at
 the build's positions, binned in the visited cell, which tells apart two cells hashed to one slot). The two

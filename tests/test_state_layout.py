@@ -37,3 +37,24 @@ def test_shared_in_place_fields_give_the_separate_states_run_bit_for_bit(name, s
     for key in a:
         assert np.array_equal(a[key], b[key]), key
     assert np.array_equal(shared.solver.body_impulse.numpy(), separate.solver.body_impulse.numpy())
+
+
+def test_steps_run_inside_preserved_leave_the_run_as_it_was():
+    # a CUDA graph capture warms up by stepping (Solver.capture); the run must then go on as if it had not
+    cfg = load_case("icebreaker", list(case_module("icebreaker").QUICK))
+    a, b = Simulation(cfg), Simulation(cfg)
+    a.advance(30)
+    b.advance(30)
+    before = {k: v.copy() for k, v in a.state.to_numpy().items()}  # on the CPU numpy() is a view
+    with a.solver.preserved(a.state, a.spare):
+        for _ in range(40):  # long enough for the neighbour list to be rebuilt inside
+            a.solver.step(a.state, a.spare)
+            a.solver.step(a.spare, a.state)
+        assert not np.array_equal(a.state.particle_x.numpy(), before["particle_x"])
+    for key, value in a.state.to_numpy().items():
+        assert np.array_equal(value, before[key]), key
+    a.advance(120)
+    b.advance(120)
+    for key, value in a.state.to_numpy().items():
+        assert np.array_equal(value, b.state.to_numpy()[key]), key
+    assert np.array_equal(a.solver.body_impulse.numpy(), b.solver.body_impulse.numpy())

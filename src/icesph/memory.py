@@ -12,7 +12,7 @@ import os
 
 import warp as wp
 
-__all__ = ["device_arrays", "device_bytes", "free_bytes"]
+__all__ = ["device_arrays", "device_bytes", "free_bytes", "reachable_arrays"]
 
 
 def free_bytes(device) -> int | None:
@@ -36,16 +36,23 @@ def free_bytes(device) -> int | None:
 
 def device_arrays(roots: dict, max_depth: int = 4) -> dict[str, int]:
     """{path: bytes} of the distinct Warp arrays reachable from ``roots`` ({name: object})."""
+    return {path: int(a.capacity if a.capacity else a.size * wp.types.type_size_in_bytes(a.dtype))
+            for path, a in reachable_arrays(roots, max_depth).items()}
+
+
+def reachable_arrays(roots: dict, max_depth: int = 4) -> dict[str, wp.array]:
+    """{path: array} of the distinct Warp arrays (one per allocation) reachable from ``roots`` ({name: object})
+    through attributes, dataclass fields, lists, tuples and dicts."""
     seen_obj: set[int] = set()
     seen_ptr: set[int] = set()
-    out: dict[str, int] = {}
+    out: dict[str, wp.array] = {}
 
     def visit(obj, path: str, depth: int):
         if isinstance(obj, wp.array):
             key = obj.ptr
             if key is not None and key not in seen_ptr:
                 seen_ptr.add(key)
-                out[path] = int(obj.capacity if obj.capacity else obj.size * wp.types.type_size_in_bytes(obj.dtype))
+                out[path] = obj
             return
         if depth > max_depth or id(obj) in seen_obj or isinstance(obj, (str, bytes, int, float, type)):
             return

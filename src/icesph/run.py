@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import warp as wp
 
 from . import __version__
 from ._warp import init, resolve_device
@@ -144,6 +145,16 @@ class Simulation:
         if self.build.dry_top is not None:
             self.dry_every = max(1, int(round(self.build.dry_top_interval / self.dt)))
             self.update_dry_top()
+
+        #: whether the steps replay as CUDA graphs (on a GPU: :meth:`icesph.integration.Solver.capture`), and
+        #: why not where a capture failed (the steps then launch kernel by kernel, with the same results)
+        self.graphs, self.graph_error = False, ""
+        if wp.get_device(self.device).is_cuda:
+            try:
+                self.graphs = self.solver.capture(self.state, self.spare)
+            except Exception as e:  # noqa: BLE001 - a driver or Warp without graph capture: run without
+                self.solver.drop_graphs()
+                self.graph_error = f"{type(e).__name__}: {e}"
 
     @property
     def time(self) -> float:
@@ -381,6 +392,8 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     verb = f"resuming at step {sim.step_count} (t = {sim.time:.6g} s)" if resume else "starting"
     log(f"icesph {__version__}: case {cfg.case.name!r}, {model.particle_count} particles "
         f"({model.solid_count} solid), dt = {dt:.4g} s, {total} steps, device {sim.device}; {verb}")
+    if sim.graph_error:
+        log(f"the step could not be captured as a CUDA graph ({sim.graph_error}); it launches kernel by kernel")
     wall0 = _time.perf_counter()
     start_step = sim.step_count
     last_ckpt_step, last_ckpt_wall = sim.step_count, wall0

@@ -24,6 +24,7 @@ no host copy, no branch on device data, so it can be captured into a CUDA graph 
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass
 
@@ -34,7 +35,7 @@ from ..bodies.forces import body_impulse_kernel
 from ..bodies.motion import body_motion_kernel
 from ..boundaries.dummy import dummy_stress_kernel
 from ..materials.kernels import constitutive_kernel
-from ..memory import free_bytes
+from ..memory import free_bytes, reachable_arrays
 from ..neighbors import NeighborList
 from ..sph.kernel_function import kernel_normalisation, kernel_value
 from ..sph.momentum import momentum_kernel
@@ -366,17 +367,36 @@ class Solver:
             return
         self._step_plan(s_in, s_out).run()
 
+    @contextlib.contextmanager
+    def preserved(self, *states: State):
+        """Within it, steps may run for their side effects (compiling, first-use allocations); on leaving,
+        every array of the model, the solver (its neighbour list included) and ``states`` holds again what it
+        held on entering (kept on the host meanwhile)."""
+        arrays = reachable_arrays({"model": self.model, "solver": self, **{f"state{k}": s for k, s in enumerate(states)}})
+        saved = {path: a.numpy().copy() for path, a in arrays.items()}
+        try:
+            yield
+        finally:
+            for path, a in arrays.items():
+                a.assign(saved[path])
+
     def capture(self, s_a: State, s_b: State) -> bool:
-        """On a CUDA device, record the steps a->b and b->a as CUDA graphs; returns whether it did."""
+        """On a CUDA device, record the steps a->b and b->a as CUDA graphs, which :meth:`step` then replays;
+        returns whether it did. The states and the solver are left as they were (:meth:`preserved`)."""
         if not wp.get_device(self.model.device).is_cuda:
             return False
-        for s_in, s_out in ((s_a, s_b), (s_b, s_a)):
-            plan = self._step_plan(s_in, s_out)
-            plan.run()  # warm up: first-use allocations (e.g. the radix sort's scratch) happen outside
-            with wp.ScopedCapture(device=self.model.device) as cap:
-                plan.run()
-            self._graphs[(id(s_in), id(s_out))] = cap.graph
+        with self.preserved(s_a, s_b):
+            for s_in, s_out in ((s_a, s_b), (s_b, s_a)):
+                plan = self._step_plan(s_in, s_out)
+                plan.run()  # warm up: first-use allocations (e.g. the radix sort's scratch) happen outside
+                with wp.ScopedCapture(device=self.model.device) as cap:
+                    plan.run()
+                self._graphs[(id(s_in), id(s_out))] = cap.graph
         return True
+
+    def drop_graphs(self) -> None:
+        """Forget the captured graphs: :meth:`step` launches kernel by kernel again."""
+        self._graphs.clear()
 
     def check(self) -> int:
         """Host sync: 0 if all is well, else 1 + index of a particle whose velocity blew up (or -1 - index

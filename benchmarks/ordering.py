@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -115,15 +116,14 @@ def main():
             for _ in range(args.steps):
                 solver.step(s, o)
                 s, o = o, s
-            o_ = o
             rates[order].append(model.particle_count * args.steps / (time.perf_counter() - t0))
-            r[2:] = [s, o_]
+            r[2:] = [s, o]
             assert solver.check() == 0
     n = runs["lattice"][0].particle_count
     med = {o: float(np.median(v)) for o, v in rates.items()}
     stem = Path(args.out) if args.out else Path(__file__).parent / "results" / "ordering"
     stem.parent.mkdir(parents=True, exist_ok=True)
-    cmd = " ".join(["python benchmarks/ordering.py", *[a for a in __import__("sys").argv[1:]]])
+    cmd = " ".join(["python benchmarks/ordering.py", *sys.argv[1:]])
     mixed = mixing(args.runs)
     Path(f"{stem}.json").write_text(json.dumps({"particles": n, "precision": args.precision, "search": args.search,
                                                 "threads": cpu_threads(), "rounds": rates, "median": med,

@@ -199,9 +199,9 @@ class Simulation:
                 f"dt = {float(meta['dt'])!r} s, the case has {self.model.particle_count} and {self.dt!r} s"
             )
         carried = self._carried()
-        # a checkpoint from before the shear stiffness was carried resumes where the hourglass control is off
-        # (its array is then a one-element placeholder, with nothing to restore)
-        missing = sorted(k for k in set(carried) - set(arrays) if not (k == "shear_stiffness" and carried[k].size == 1))
+        # an array that a checkpoint lacks is fine where this run holds only a one-element placeholder (the
+        # feature is off: nothing to restore), e.g. the shear stiffness in checkpoints from before it was carried
+        missing = sorted(k for k in set(carried) - set(arrays) if carried[k].size > 1)
         if missing:
             raise OutputError(f"the checkpoint lacks {', '.join(missing)}: it was written by an older icesph; "
                               f"run the case again instead of resuming it")

@@ -7,6 +7,7 @@ import pytest
 
 from icesph.bodies import Box, Disc, Polygon, shape_normals, shape_particles
 from icesph.builder import ModelBuilder, lattice_box
+from icesph.cases.common import ForceZone
 from icesph.diagnostics import Diagnostics
 from icesph.integration import Solver, SolverOptions, stable_time_step
 from icesph.materials import LinearElastic
@@ -76,9 +77,14 @@ def _compress_block(device, dx, contact="frictionless"):
     opts = SolverOptions()
     dt = stable_time_step(model, opts.cfl)
     solver = Solver(model, opts, dt)
-    diag = Diagnostics(model, [], solver.body_impulse)
-    assert diag.columns()[-8:] == ["floor_fx", "floor_fy", "floor_ux", "floor_uy",
-                                   "press_fx", "press_fy", "press_ux", "press_uy"]
+    # the press in its two halves, left and right of the block's centre line
+    halves = [ForceZone(name, "press", lambda x0, n, side=side: side * (x0[:, 0] - 0.5 * W) > 0)
+              for name, side in (("left", -1), ("right", 1))]
+    diag = Diagnostics(model, [], solver.body_impulse, force_zones=halves)
+    assert diag.columns()[-12:] == ["floor_fx", "floor_fy", "floor_ux", "floor_uy",
+                                    "press_fx", "press_fy", "press_ux", "press_uy",
+                                    "left_fx", "left_fy", "right_fx", "right_fy"]
+    assert len(diag._zone_index[0]) == len(diag._zone_index[1]) == np.sum(model.host["body"] == 1) // 2
     s, o = solver.prime(model.state(v0), model.state()), model.state()
     every = int(0.001 / dt)
     rows = []
@@ -87,12 +93,13 @@ def _compress_block(device, dx, contact="frictionless"):
         s, o = o, s
         if k % every == 0:
             r = diag.sample(s, k * dt)
-            rows.append((k * dt, r["press_fy"], r["floor_fy"], r["press_uy"], r["press_fx"]))
+            rows.append((k * dt, r["press_fy"], r["floor_fy"], r["press_uy"], r["press_fx"], r["left_fy"],
+                         r["right_fy"]))
     assert solver.check() == 0
-    t, f_press, f_floor, u, f_x = np.array(rows).T
+    t, f_press, f_floor, u, f_x, f_left, f_right = np.array(rows).T
     late = t > 0.03
     slope = np.polyfit(-u[late], f_press[late], 1)[0]
-    return slope, E / (1 - nu**2) * W / H, f_press[late], f_floor[late], f_x[late]
+    return slope, E / (1 - nu**2) * W / H, f_press[late], f_floor[late], f_x[late], f_left[late], f_right[late]
 
 
 def test_compressed_block_loads_the_plates_by_the_plane_strain_modulus(device):
@@ -104,12 +111,16 @@ def test_compressed_block_loads_the_plates_by_the_plane_strain_modulus(device):
     # away from E' as dx shrinks (+1.3%, +3.7%: the copied tangential stress grips the block's
     # corners). The floor carries the press force back (action and reaction within 1%), and there is no
     # tangential force.
-    slope_c, expected, _, _, _ = _compress_block(device, 0.005)
-    slope, expected, f_press, f_floor, f_x = _compress_block(device, 0.0025)
+    slope_c, expected, *_ = _compress_block(device, 0.005)
+    slope, expected, f_press, f_floor, f_x, f_left, f_right = _compress_block(device, 0.0025)
     err_c, err = abs(slope_c - expected) / expected, abs(slope - expected) / expected
     assert err < 0.025 and err_c / err > 1.5, (err_c, err)
     np.testing.assert_allclose(f_floor, -f_press, rtol=0.01)
     assert np.max(np.abs(f_x)) < 1e-9 * np.max(np.abs(f_press))
+    # Force zones (the press's two halves): they add up to the press's force (the same impulses, summed in
+    # another order), and by symmetry each carries half of it
+    np.testing.assert_allclose(f_left + f_right, f_press, rtol=1e-9)
+    np.testing.assert_allclose(f_left, 0.5 * f_press, rtol=1e-3)
 
 
 def test_contact_neither_makes_nor_destroys_energy():

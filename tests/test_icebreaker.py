@@ -22,6 +22,12 @@ def test_quick_icebreaker_breaks_ice_at_the_bow(tmp_path):
     late = res.series["time"] > 0.15
     assert np.mean(-res.series["ship_fx"][late]) > 0.0
     assert res.series["sheet_fraction"][-1] > 0.9
+    # the hull's parts add up to the hull (the same impulses summed in another order); this hull ends 0.5 m
+    # aft of the stem, inside the bow, so the bow carries all of it
+    parts = {name: res.series[f"{name}_fx"] for name, _ in icebreaker.HULL_ZONES}
+    np.testing.assert_allclose(sum(parts.values()), res.series["ship_fx"], rtol=1e-9,
+                               atol=1e-12 * np.max(np.abs(res.series["ship_fx"])))
+    assert np.all(parts["ship_side"] == 0.0) and np.all(parts["ship_bottom"] == 0.0)
 
 
 @pytest.mark.parametrize("override,match", [
@@ -59,7 +65,8 @@ def test_window_starts_when_the_bow_is_in_and_block_errors_shrink_with_noise():
 def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tmp_path):
     # Synthetic runs (a resistance of 40 N + 100 N s/m times V, with noise, over 20 s) at two speeds for each
     # of the paper's thicknesses: the table gives back each mean within its noise and Lindqvist's estimate
-    # for that hull, ice and speed, and the plot is drawn.
+    # for that hull, ice and speed, and the bow's share where the run recorded the hull's parts; the plot is
+    # drawn.
     rng = np.random.default_rng(5)
     points = []
     for name in ("icebreaker", "icebreaker-60mm"):
@@ -67,6 +74,9 @@ def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tm
             cfg = load_case(name, [f"setup.speed={speed}"])
             t = np.arange(0.0, 20.0, 0.01)
             series = {"time": t, "ship_fx": -(40.0 + 100.0 * speed + rng.normal(0.0, 5.0, len(t)))}
+            if speed > 0.3:  # a run that recorded the hull's parts: 60%, 30% and 10% of R
+                for (zone, _), share in zip(icebreaker.HULL_ZONES, (0.6, 0.3, 0.1)):
+                    series[f"{zone}_fx"] = share * series["ship_fx"]
             points.append((cfg, series, tmp_path / f"{name}-{speed}"))
     written = icebreaker.collect_sweeps(points, tmp_path)
     text = (tmp_path / "resistance.md").read_text()
@@ -77,6 +87,7 @@ def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tm
         row = next(r for r in rows if float(r[0]) == cfg.setup.thickness and float(r[1]) == pytest.approx(cfg.setup.speed))
         assert float(row[3]) == pytest.approx(40.0 + 100.0 * cfg.setup.speed, abs=0.5)
         assert float(row[5]) == pytest.approx(icebreaker.estimates(cfg)["lindqvist"], rel=1e-3)
+        assert row[10].strip() == ("0.60" if cfg.setup.speed > 0.3 else "-")
 
 
 @pytest.mark.parametrize("reduced, full", [("icebreaker-reduced", "icebreaker"),

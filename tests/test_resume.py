@@ -266,3 +266,29 @@ def test_a_checkpoint_without_the_shear_stiffness_resumes_only_where_nothing_rea
     first.advance(100)
     for key, value in first.state.to_numpy().items():
         assert np.array_equal(value, resumed.state.to_numpy()[key]), key
+
+
+def test_a_resume_that_records_more_columns_gives_the_earlier_rows_nan_in_them(reference, tmp_path):
+    # A run written by a version of icesph that recorded fewer columns (here the file's last column dropped)
+    # resumes with this version's: the rows before the resume keep every value and get nan in the new
+    # column, the rows after it carry it, and the log says so. A column missing anywhere but at the end
+    # still stops the resume (TimeSeriesWriter).
+    from icesph.io.timeseries import read_timeseries
+
+    out = tmp_path / "run"
+    shutil.copytree(reference, out)
+    lines = (out / "timeseries.csv").read_text().splitlines()
+    last = lines[0].split(",")[-1]
+    (out / "timeseries.csv").write_text("\n".join(line.rsplit(",", 1)[0] for line in lines) + "\n")
+    r = _icesph("run", "--resume", str(out), "--end-time", "0.32")
+    stdout, err = r.communicate(timeout=300)
+    assert r.returncode == 0, err
+    assert f"the columns {last} are new in this version of icesph" in stdout
+    ref, new = read_timeseries(reference / "timeseries.csv"), read_timeseries(out / "timeseries.csv")
+    assert list(new) == list(ref)
+    n = len(ref["step"])
+    assert len(new["step"]) > n
+    for name in ref:
+        if name != last:
+            assert np.array_equal(new[name][:n], ref[name]), name
+    assert np.all(np.isnan(new[last][:n])) and np.all(np.isfinite(new[last][n:]))

@@ -197,7 +197,7 @@ class ModelBuilder:
             body_motion_time=wp.array(motion_t.astype(dt), dtype=F, device=device),
             body_motion_velocity=wp.array(motion_v.astype(dt), dtype=V, device=device),
             load_window=self.load_window,
-            host={"x0": x0, "body": body,
+            host={"x0": x0, "body": body, "normal": normals,
                   "surfaces": {name: (v, f, next(b for b in self.bodies if b.name == name))
                                for name, (v, f) in self.surfaces.items()}},
         )

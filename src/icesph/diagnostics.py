@@ -89,13 +89,16 @@ class Diagnostics:
     metre in 2D; zero at the first sample), in 3D ``b_mx, b_my, b_mz``: the mean ice moment on it about its
     ``moment_reference`` [N m] (the bodies only translate, so each particle's lever arm is the same at every
     step: :math:`M = \sum_d (X_d - X_{ref}) \times I_d / \Delta t` exactly, with the impulses :math:`I_d`),
-    and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m].
+    and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m]. Each of the case's ``force_zones``
+    (:class:`icesph.cases.common.ForceZone`) adds ``z_fx, z_fy`` (``z_fz``): the same mean force on that
+    part of its body only.
     A plastic material adds ``eps_p_max``, the largest accumulated plastic strain in the solid, and
     ``eps_p_max_x0, eps_p_max_y0`` (``_z0``): the reference position of the particle that holds it [m].
     Each of the case's ``monitors`` (:class:`icesph.cases.common.Monitor`) adds its own columns.
     """
 
-    def __init__(self, model: Model, probes: list[Probe], body_impulse: wp.array | None = None, monitors=()):
+    def __init__(self, model: Model, probes: list[Probe], body_impulse: wp.array | None = None, monitors=(),
+                 force_zones=()):
         self.model = model
         self.probes = probes
         self.monitors = list(monitors)
@@ -109,6 +112,23 @@ class Diagnostics:
             ref = body.moment_reference
             ref = x_body[mine].mean(axis=0) if ref is None else np.asarray(ref, float)
             self._lever[mine] = x_body[mine] - ref
+        # each zone as the indices of its particles among the body particles
+        names = [b.name for b in model.bodies]
+        normal = model.host.get("normal", np.zeros_like(model.host["x0"]))[model.solid_count:]
+        self.force_zones, self._zone_index = list(force_zones), []
+        taken = set(names)
+        for zone in self.force_zones:
+            if zone.body not in names:
+                raise ValueError(f"force zone {zone.name!r}: no body {zone.body!r} (the bodies: {names})")
+            if zone.name in taken:
+                raise ValueError(f"force zone {zone.name!r}: the name is taken by a body or another zone")
+            taken.add(zone.name)
+            mine = np.nonzero(self._body_of == names.index(zone.body))[0]
+            keep = np.asarray(zone.select(x_body[mine], normal[mine]), dtype=bool).reshape(-1)
+            if keep.shape != mine.shape:
+                raise ValueError(f"force zone {zone.name!r}: its selection has {keep.size} entries for the "
+                                 f"{mine.size} particles of body {zone.body!r}")
+            self._zone_index.append(mine[keep])
         self.plastic = hasattr(model.material, "cohesion_at")
         F, dev = model.scalar, model.device
         self._energies, self._probe_kernel = _kernels(F, model.material.device(F))
@@ -145,6 +165,10 @@ class Diagnostics:
                 names += [f"{b.name}_u{a}" for a in axes]
         for mon in self.monitors:
             names += list(mon.columns)
+        if self.body_impulse is not None:
+            # last, so that a run resumed by a version that added zones only gains columns at the end
+            for zone in self.force_zones:
+                names += [f"{zone.name}_f{a}" for a in axes]
         return names
 
     def sample(self, state: State, time: float = 0.0) -> dict[str, float]:
@@ -198,6 +222,10 @@ class Diagnostics:
                         out[f"{body.name}_m{'xyz'[a]}"] = float(moment[b, a])
                 for a in range(dim):
                     out[f"{body.name}_u{'xyz'[a]}"] = float(u[a])
+            for zone, index in zip(self.force_zones, self._zone_index):
+                f = impulse[index].sum(axis=0) / elapsed if elapsed > 0 else np.zeros(3)
+                for a in range(dim):
+                    out[f"{zone.name}_f{'xyz'[a]}"] = float(f[a])
         if self.monitors:
             ns = m.solid_count
             arrays = {"x": state.particle_x.numpy()[:ns], "v": state.particle_v.numpy()[:ns],

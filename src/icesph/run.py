@@ -137,7 +137,8 @@ class Simulation:
         first = self.model.state(velocity)
         self.state = self.solver.prime(first, self.model.state(like=first))
         self.spare = first
-        self.diagnostics = Diagnostics(self.model, self.build.probes, self.solver.body_impulse, self.build.monitors)
+        self.diagnostics = Diagnostics(self.model, self.build.probes, self.solver.body_impulse, self.build.monitors,
+                                       self.build.force_zones)
         self.step_count = 0
         #: steps between updates of the dry-top mask (0: the case has none): a simulated time of the case,
         #: whatever the output interval
@@ -287,16 +288,24 @@ def _progress(total_steps: int, enabled: bool):
     )
 
 
-def _truncate_timeseries(path: Path, last_step: int) -> None:
+def _truncate_timeseries(path: Path, last_step: int, columns: list[str]) -> list[str]:
     """Keep the header and the complete rows up to ``last_step``: the rows a killed run wrote after its
-    last checkpoint will be written again by the resumed run."""
+    last checkpoint will be written again by the resumed run. Where this run's ``columns`` extend the file's
+    at the end (a newer icesph records more), the kept rows get nan in the new columns; returns those."""
     text = path.read_text()
     lines = text.split("\n")
     complete = lines[:-1]  # the last element is "" after a final newline, or a partial row
     header, rows = complete[0], complete[1:]
-    step_col = header.split(",").index("step")
+    names = header.split(",")
+    step_col = names.index("step")
     kept = [r for r in rows if r and int(r.split(",")[step_col]) <= last_step]
+    added = []
+    if len(columns) > len(names) and columns[: len(names)] == names:
+        added = columns[len(names):]
+        header = ",".join(columns)
+        kept = [r + ",nan" * len(added) for r in kept]
     atomic_write_text(path, "\n".join([header] + kept) + "\n")
+    return added
 
 
 class _Signals:
@@ -365,7 +374,10 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
         if resume:
             sim.restore(ckpt_arrays, ckpt_meta)
             atomic_write_text(out_dir / "case.toml", resolved_toml(cfg))  # e.g. a new end time
-            _truncate_timeseries(out_dir / "timeseries.csv", sim.step_count)
+            added = _truncate_timeseries(out_dir / "timeseries.csv", sim.step_count, columns)
+            if added:
+                log(f"timeseries.csv: the columns {', '.join(added)} are new in this version of icesph; "
+                    f"nan in the rows before step {sim.step_count}")
             snaps.adopt_existing(sim.step_count)
             surfaces.adopt_existing(sim.step_count)
             summary["resumed_from_step"] = sim.step_count

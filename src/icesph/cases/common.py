@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Probe", "Monitor", "CaseBuild", "CheckResult", "format_checks"]
+__all__ = ["Probe", "ForceZone", "Monitor", "CaseBuild", "CheckResult", "format_checks"]
 
 
 @dataclass(frozen=True)
@@ -18,6 +18,20 @@ class Probe:
     name: str
     point: tuple[float, float, float]
     component: int
+
+
+@dataclass(frozen=True)
+class ForceZone:
+    """A part of a body whose share of the body's ice force is recorded on its own: ``<name>_fx, _fy``
+    (``_fz``) in timeseries.csv, the mean ice force on the zone's particles since the previous sample [N],
+    measured exactly as the body's (:mod:`icesph.bodies.forces`), so zones that partition the body add up to
+    its force. ``select(x0, normal)`` gets the body's particles' positions at t = 0 and their outward normals
+    (each (k, 3); the normals are zero for a body whose contact is ``"paper"``) and returns the zone's particles
+    as a bool mask (k,). A zone that selects no particle records zero (a run that keeps only part of a body)."""
+
+    name: str
+    body: str
+    select: Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 class Monitor:
@@ -43,6 +57,8 @@ class CaseBuild:
     reference: Callable[[np.ndarray], dict[str, np.ndarray]] | None = None
     reference_label: str = "reference"
     monitors: list[Monitor] = field(default_factory=list)
+    #: parts of bodies whose ice force is recorded on its own (:class:`ForceZone`)
+    force_zones: list[ForceZone] = field(default_factory=list)
     #: optional: eps_p (solid_count,) -> bool mask over the solid of the particles whose top may stay dry
     #: (the intact sheet; :mod:`icesph.water.forces`), called every ``dry_top_interval`` of simulated time
     #: [s] (a time the case's physics fixes, not the output interval, so the output does not change the run)

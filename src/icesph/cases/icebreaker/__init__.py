@@ -43,11 +43,11 @@ from ...materials import material_from_config
 from ...state import Body
 from ...water import characteristic_length
 from ...water.forces import up_axis
-from ..common import CaseBuild, CheckResult
+from ..common import CaseBuild, CheckResult, ForceZone
 from ..level_ice import SheetPieces, add_floating_sheet, floating_case
 
 __all__ = ["Setup", "build", "check", "details", "postprocess", "QUICK", "resistance_window", "resistance",
-           "estimates", "collect_sweeps"]
+           "resistance_parts", "hull_zones", "estimates", "collect_sweeps"]
 
 #: the quick variant (tests): a small sheet at H/2, the bow's first 0.5 m of hull, 0.25 s of contact
 QUICK = ["setup.sheet_length=0.8", "setup.start_gap=0.08", "setup.sheet_width=1.2", "setup.hull_keep_length=0.5", "numerics.spacing=0.02",
@@ -142,7 +142,31 @@ def build(cfg, builder) -> CaseBuild:
     monitor = SheetPieces(sheet.positions, dx, sheet.lo, sheet.counts, material_from_config(m).softened_strain,
                           anchor=_anchor(cfg, sheet.counts), solid_count=len(sheet.positions), min_piece=sheet.counts[-1] ** 2)
     # the intact sheet keeps its dry top, updated every 5 ms of simulated time (as the sloping cases)
-    return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005)
+    return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005,
+                     force_zones=hull_zones(cfg))
+
+
+#: the hull's parts whose share of R is recorded (:func:`hull_zones`), as (column prefix, what it is)
+HULL_ZONES = (("ship_bow", "the bow (stem to shoulder)"), ("ship_side", "the sides aft of the shoulder"),
+              ("ship_bottom", "the bottom aft of the shoulder"))
+
+
+def hull_zones(cfg) -> list[ForceZone]:
+    """The hull in three parts that add up to it: the bow (forward of the shoulder at t = 0, where the ice is
+    broken and turned down), and aft of it the sides and the bottom (outward normal more than 45 deg below
+    the horizontal: the flat bottom and the lower bilge), where the broken pieces are pushed along."""
+    shoulder = -cfg.setup.start_gap - cfg.setup.ship.bow_length  # the shoulder's x at t = 0
+
+    def bow(x, n):
+        return x[:, 0] > shoulder
+
+    def side(x, n):
+        return (x[:, 0] <= shoulder) & (n[:, 2] >= -math.sqrt(0.5))
+
+    def bottom(x, n):
+        return (x[:, 0] <= shoulder) & (n[:, 2] < -math.sqrt(0.5))
+
+    return [ForceZone(name, "ship", select) for (name, _), select in zip(HULL_ZONES, (bow, side, bottom))]
 
 
 # -- measurements ------------------------------------------------------------------------------------------
@@ -158,6 +182,17 @@ def resistance(series, cfg) -> dict:
         # noisy series from a steady one, not a series that still climbs (it only spreads their means)
         out["drift"] = float(np.polyfit(t[sel], r[sel], 1)[0] * (end - start) / out["mean"])
     return out
+
+
+def resistance_parts(series, cfg) -> dict[str, float]:
+    """Each hull part's mean share of R over the window [N] (:data:`HULL_ZONES`; empty for a run written
+    before they were recorded)."""
+    start, end = resistance_window(cfg)
+    t = np.asarray(series["time"], float)
+    sel = (t >= start) & (t <= end)
+    if not sel.any() or any(f"{name}_fx" not in series for name, _ in HULL_ZONES):
+        return {}
+    return {name: float(np.mean(-np.asarray(series[f"{name}_fx"], float)[sel])) for name, _ in HULL_ZONES}
 
 
 def estimates(cfg) -> dict:
@@ -274,6 +309,11 @@ def details(run_dir, series, cfg) -> list[str]:
              f"({s.speed * math.sqrt(lam) / (1852 / 3600):.3g} kn), H = {s.thickness * lam:.4g} m, "
              f"R = {r['mean'] * lam**3 / 1e3:.4g} kN, Lindqvist {est['lindqvist'] * lam**3 / 1e3:.4g} kN, "
              f"Riska {est['riska'] * lam**3 / 1e3:.4g} kN"]
+    parts = resistance_parts(series, cfg)
+    if parts:
+        total = sum(parts.values())  # the mean of all the window's samples of R
+        lines.append(f"R by hull part over the window (means of its samples, {total:.4g} N in all): " + ", ".join(
+            f"{what} {parts[name]:.4g} N ({100 * parts[name] / total:.0f}%)" for name, what in HULL_ZONES))
     if b:
         lines.append(f"breaking: {b['cracked_at_bow']} fully softened particles along the bow's path, {b['pieces']} "
                      f"pieces broken off, median size {b['piece_size_over_lc']:.3g} l_c"
@@ -297,6 +337,9 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     t = series["time"]
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(t, -series["ship_fx"], lw=0.8, label="R = -F_x (icesph)")
+    if resistance_parts(series, cfg):
+        for k, (name, what) in enumerate(HULL_ZONES):
+            ax.plot(t, -series[f"{name}_fx"], lw=0.6, alpha=0.8, color=f"C{k + 3}", label=f"of it on {what}")
     ax.axvspan(r["start"], r["end"], color="0.9", label="averaging window")
     if math.isfinite(r["mean"]):
         ax.axhline(r["mean"], color="k", lw=1.5, label=f"mean {r['mean']:.3g} +- {r['stderr']:.2g} N")
@@ -346,20 +389,24 @@ def collect_sweeps(points, out) -> list[Path]:
     rows = []
     for cfg, series, where in points:
         r, est = resistance(series, cfg), estimates(cfg)
+        parts = resistance_parts(series, cfg)
+        bow = f"{parts['ship_bow'] / sum(parts.values()):.2f}" if parts else "-"
         rows.append(dict(cfg=cfg, folder=str(where), thickness=cfg.setup.thickness, speed=cfg.setup.speed,
-                         mean=r["mean"], stderr=r["stderr"], lindqvist=est["lindqvist"], riska=est["riska"]))
+                         mean=r["mean"], stderr=r["stderr"], lindqvist=est["lindqvist"], riska=est["riska"],
+                         bow=bow))
     rows.sort(key=lambda r: (r["thickness"], r["speed"]))
     lines = ["Written by `icesph sweep --collect` for the icebreaker's points: the mean resistance R over the window "
              "after the bow entered the ice, with its block-average standard error, beside Lindqvist's and Riska's "
-             "estimates for the same hull and ice.", "",
+             "estimates for the same hull and ice; bow / R: the bow's share of R (stem to shoulder; - for a run "
+             "that did not record the hull's parts).", "",
              "| H [m] | V [m/s] | V full [kn] | R [N] | +- [N] | Lindqvist [N] | Riska [N] | R / Lindqvist | "
-             "R / Riska | R full [kN] | run |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "R / Riska | R full [kN] | bow / R | run |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lam = r["cfg"].setup.scale
         lines.append(f"| {r['thickness']:g} | {r['speed']:.4g} | {r['speed'] * math.sqrt(lam) / (1852 / 3600):.3g} | "
                      f"{r['mean']:.4g} | {r['stderr']:.2g} | {r['lindqvist']:.4g} | {r['riska']:.4g} | "
                      f"{r['mean'] / r['lindqvist']:.3g} | {r['mean'] / r['riska']:.3g} | "
-                     f"{r['mean'] * lam**3 / 1e3:.4g} | {r['folder']} |")
+                     f"{r['mean'] * lam**3 / 1e3:.4g} | {r['bow']} | {r['folder']} |")
     written = [out / "resistance.md"]
     atomic_write_text(written[0], "\n".join(lines) + "\n")
     fig, ax = plt.subplots(figsize=(7, 4.5))

@@ -74,9 +74,9 @@ def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tm
             cfg = load_case(name, [f"setup.speed={speed}"])
             t = np.arange(0.0, 20.0, 0.01)
             series = {"time": t, "ship_fx": -(40.0 + 100.0 * speed + rng.normal(0.0, 5.0, len(t)))}
-            if speed > 0.3:  # a run that recorded the hull's parts: 60%, 30% and 10% of R
-                for (zone, _), share in zip(icebreaker.HULL_ZONES, (0.6, 0.3, 0.1)):
-                    series[f"{zone}_fx"] = share * series["ship_fx"]
+            if speed > 0.3:  # a run that recorded the hull's parts: 60%, 30% and 10% of R (the 60 mm run from
+                for (zone, _), share in zip(icebreaker.HULL_ZONES, (0.6, 0.3, 0.1)):  # 15 s on: resumed)
+                    series[f"{zone}_fx"] = np.where((t < 15.0) & ("60mm" in name), np.nan, share * series["ship_fx"])
             points.append((cfg, series, tmp_path / f"{name}-{speed}"))
     written = icebreaker.collect_sweeps(points, tmp_path)
     text = (tmp_path / "resistance.md").read_text()
@@ -87,7 +87,8 @@ def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tm
         row = next(r for r in rows if float(r[0]) == cfg.setup.thickness and float(r[1]) == pytest.approx(cfg.setup.speed))
         assert float(row[3]) == pytest.approx(40.0 + 100.0 * cfg.setup.speed, abs=0.5)
         assert float(row[5]) == pytest.approx(icebreaker.estimates(cfg)["lindqvist"], rel=1e-3)
-        assert row[10].strip() == ("0.60" if cfg.setup.speed > 0.3 else "-")
+        bow = {0.04: "0.60", 0.06: "0.60 (from 15 s)"}[cfg.setup.thickness] if cfg.setup.speed > 0.3 else "-"
+        assert row[10].strip() == bow
 
 
 @pytest.mark.parametrize("reduced, full", [("icebreaker-reduced", "icebreaker"),

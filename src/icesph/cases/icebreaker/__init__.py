@@ -184,15 +184,19 @@ def resistance(series, cfg) -> dict:
     return out
 
 
-def resistance_parts(series, cfg) -> dict[str, float]:
-    """Each hull part's mean share of R over the window [N] (:data:`HULL_ZONES`; empty for a run written
-    before they were recorded)."""
+def resistance_parts(series, cfg) -> tuple[dict[str, float], tuple[float, float]]:
+    """Each hull part's mean share of R [N] (:data:`HULL_ZONES`) over the window's samples that record them,
+    and the span (first, last) [s] of those samples: the whole window, or its end for a run that a version
+    recording the parts resumed (its earlier rows hold nan). ({}, (nan, nan)) where no sample has them."""
     start, end = resistance_window(cfg)
     t = np.asarray(series["time"], float)
-    sel = (t >= start) & (t <= end)
-    if not sel.any() or any(f"{name}_fx" not in series for name, _ in HULL_ZONES):
-        return {}
-    return {name: float(np.mean(-np.asarray(series[f"{name}_fx"], float)[sel])) for name, _ in HULL_ZONES}
+    if any(f"{name}_fx" not in series for name, _ in HULL_ZONES):
+        return {}, (math.nan, math.nan)
+    cols = {name: -np.asarray(series[f"{name}_fx"], float) for name, _ in HULL_ZONES}
+    sel = (t >= start) & (t <= end) & np.all([np.isfinite(c) for c in cols.values()], axis=0)
+    if not sel.any():
+        return {}, (math.nan, math.nan)
+    return {name: float(np.mean(c[sel])) for name, c in cols.items()}, (float(t[sel][0]), float(t[sel][-1]))
 
 
 def estimates(cfg) -> dict:
@@ -309,10 +313,12 @@ def details(run_dir, series, cfg) -> list[str]:
              f"({s.speed * math.sqrt(lam) / (1852 / 3600):.3g} kn), H = {s.thickness * lam:.4g} m, "
              f"R = {r['mean'] * lam**3 / 1e3:.4g} kN, Lindqvist {est['lindqvist'] * lam**3 / 1e3:.4g} kN, "
              f"Riska {est['riska'] * lam**3 / 1e3:.4g} kN"]
-    parts = resistance_parts(series, cfg)
+    parts, (first, last) = resistance_parts(series, cfg)
     if parts:
-        total = sum(parts.values())  # the mean of all the window's samples of R
-        lines.append(f"R by hull part over the window (means of its samples, {total:.4g} N in all): " + ", ".join(
+        total = sum(parts.values())  # the mean of R over the same samples
+        whole = first - r["start"] < 2 * cfg.time.output_interval
+        span = "the window" if whole else f"{first:.4g} to {last:.4g} s of the window (the rows that record them)"
+        lines.append(f"R by hull part over {span} (means of the samples, {total:.4g} N in all): " + ", ".join(
             f"{what} {parts[name]:.4g} N ({100 * parts[name] / total:.0f}%)" for name, what in HULL_ZONES))
     if b:
         lines.append(f"breaking: {b['cracked_at_bow']} fully softened particles along the bow's path, {b['pieces']} "
@@ -337,7 +343,7 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
     t = series["time"]
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(t, -series["ship_fx"], lw=0.8, label="R = -F_x (icesph)")
-    if resistance_parts(series, cfg):
+    if resistance_parts(series, cfg)[0]:
         for k, (name, what) in enumerate(HULL_ZONES):
             ax.plot(t, -series[f"{name}_fx"], lw=0.6, alpha=0.8, color=f"C{k + 3}", label=f"of it on {what}")
     ax.axvspan(r["start"], r["end"], color="0.9", label="averaging window")
@@ -389,16 +395,18 @@ def collect_sweeps(points, out) -> list[Path]:
     rows = []
     for cfg, series, where in points:
         r, est = resistance(series, cfg), estimates(cfg)
-        parts = resistance_parts(series, cfg)
+        parts, (first, _) = resistance_parts(series, cfg)
         bow = f"{parts['ship_bow'] / sum(parts.values()):.2f}" if parts else "-"
+        if parts and first - r["start"] >= 2 * cfg.time.output_interval:
+            bow += f" (from {first:.3g} s)"
         rows.append(dict(cfg=cfg, folder=str(where), thickness=cfg.setup.thickness, speed=cfg.setup.speed,
                          mean=r["mean"], stderr=r["stderr"], lindqvist=est["lindqvist"], riska=est["riska"],
                          bow=bow))
     rows.sort(key=lambda r: (r["thickness"], r["speed"]))
     lines = ["Written by `icesph sweep --collect` for the icebreaker's points: the mean resistance R over the window "
              "after the bow entered the ice, with its block-average standard error, beside Lindqvist's and Riska's "
-             "estimates for the same hull and ice; bow / R: the bow's share of R (stem to shoulder; - for a run "
-             "that did not record the hull's parts).", "",
+             "estimates for the same hull and ice; bow / R: the bow's share of R (stem to shoulder; from a time "
+             "where a run recorded the hull's parts only from there; - where it did not record them).", "",
              "| H [m] | V [m/s] | V full [kn] | R [N] | +- [N] | Lindqvist [N] | Riska [N] | R / Lindqvist | "
              "R / Riska | R full [kN] | bow / R | run |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -124,3 +124,33 @@ def test_resistance_drift_is_the_change_across_the_window_over_the_mean():
     assert r["drift"] == pytest.approx(40.0 / 120.0, rel=0.02)
     steady = {"time": t, "ship_fx": -(100.0 + rng.normal(0.0, 5.0, len(t)))}
     assert abs(icebreaker.resistance(steady, cfg)["drift"]) < 0.01
+
+
+def test_resistance_by_position_compares_speeds_at_the_same_stem_position():
+    # R against the stem's way into the ice x_s = V t - gap. A resistance set by the position alone (R = 80 N/m
+    # times x_s, up to 2 m) gives the same R at both speeds in every bin (within the spread of the samples'
+    # positions in a bin: 1% past the first bin); one set by the speed alone (R = 300 N s/m times V) gives the speeds' ratio
+    # exactly. Binning by time instead of position, or leaving out the gap, fails the first.
+    from icesph.cases.icebreaker.study import resistance_by_position, speed_effect
+
+    def runs(law):
+        out = []
+        for speed in (0.345, 0.575):
+            cfg = load_case("icebreaker-reduced-60mm", [f"setup.speed={speed}", "time.end_time=7.0"])
+            t = np.arange(0.0, 2.7 / speed, 0.01)
+            out.append((cfg, {"time": t, "ship_fx": -law(speed * t - cfg.setup.start_gap, speed)}))
+        return out
+
+    by_position = runs(lambda xs, v: 80.0 * np.clip(xs, 0.0, 2.0))
+    edges, r = resistance_by_position(by_position[0][1], by_position[0][0], 0.2)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    np.testing.assert_allclose(r[mid < 1.9], 80.0 * mid[mid < 1.9], atol=80.0 * 0.345 * 0.01)  # a sample's way
+    (effect,) = speed_effect(by_position, 0.2)
+    assert effect["window"]["bins"] >= 3 and effect["entry"]["bins"] == 8
+    assert abs(effect["window"]["low"] - 1.0) < 0.01 and abs(effect["window"]["high"] - 1.0) < 0.01
+    assert abs(effect["entry"]["mean"] - 1.0) < 0.01
+    (effect,) = speed_effect(runs(lambda xs, v: np.full_like(xs, 300.0 * v)), 0.2)
+    assert effect["window"]["mean"] == pytest.approx(0.575 / 0.345, rel=1e-12)
+    cfgs = [cfg for cfg, _ in by_position]
+    assert effect["lindqvist"] == pytest.approx(icebreaker.estimates(cfgs[1])["lindqvist"]
+                                                / icebreaker.estimates(cfgs[0])["lindqvist"], rel=1e-12)

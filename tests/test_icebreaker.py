@@ -80,7 +80,7 @@ def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tm
             points.append((cfg, series, tmp_path / f"{name}-{speed}"))
     written = icebreaker.collect_sweeps(points, tmp_path)
     text = (tmp_path / "resistance.md").read_text()
-    assert (tmp_path / "resistance.png").is_file() and len(written) == 2
+    assert (tmp_path / "resistance.png").is_file() and (tmp_path / "penetration.md").is_file() and len(written) == 4
     rows = [line.split("|")[1:-1] for line in text.splitlines() if line.startswith("| 0.0")]
     assert len(rows) == 4
     for cfg, _, _ in points:
@@ -131,7 +131,7 @@ def test_resistance_by_position_compares_speeds_at_the_same_stem_position():
     # times x_s, up to 2 m) gives the same R at both speeds in every bin (within the spread of the samples'
     # positions in a bin: 1% past the first bin); one set by the speed alone (R = 300 N s/m times V) gives the speeds' ratio
     # exactly. Binning by time instead of position, or leaving out the gap, fails the first.
-    from icesph.cases.icebreaker.study import resistance_by_position, speed_effect
+    from icesph.cases.icebreaker.penetration import resistance_by_position, speed_effect
 
     def runs(law):
         out = []

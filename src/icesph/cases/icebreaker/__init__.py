@@ -386,8 +386,9 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
 def collect_sweeps(points, out) -> list[Path]:
     """The resistance against speed for every thickness in ``points`` ((config, series, folder) of the
     completed runs of one or more sweeps; :func:`icesph.sweep.collect_all`): ``resistance.md`` (R with its
-    standard error, Lindqvist and Riska, their ratios, model and full scale) and ``resistance.png`` (the
-    paper's Fig. 18: R against V for each thickness, the estimates as lines), written into ``out``."""
+    standard error, Lindqvist and Riska, their ratios, model and full scale), ``resistance.png`` (the
+    paper's Fig. 18: R against V for each thickness, the estimates as lines) and R against the stem's way
+    into the ice (``penetration.md``, ``.png``: :mod:`icesph.cases.icebreaker.penetration`), into ``out``."""
     from ...io.atomic import atomic_write_text
     from ...io.plots import plt, save_figure
 
@@ -401,7 +402,7 @@ def collect_sweeps(points, out) -> list[Path]:
             bow += f" (from {first:.3g} s)"
         rows.append(dict(cfg=cfg, folder=str(where), thickness=cfg.setup.thickness, speed=cfg.setup.speed,
                          mean=r["mean"], stderr=r["stderr"], lindqvist=est["lindqvist"], riska=est["riska"],
-                         bow=bow))
+                         bow=bow, series=series))
     rows.sort(key=lambda r: (r["thickness"], r["speed"]))
     lines = ["Written by `icesph sweep --collect` for the icebreaker's points: the mean resistance R over the window "
              "after the bow entered the ice, with its block-average standard error, beside Lindqvist's and Riska's "
@@ -434,4 +435,7 @@ def collect_sweeps(points, out) -> list[Path]:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     written.append(save_figure(fig, out / "resistance.png"))
+    from .penetration import write_penetration
+
+    written += write_penetration([(r["cfg"], r["series"]) for r in rows], out)
     return written

@@ -28,6 +28,20 @@ def test_quick_icebreaker_breaks_ice_at_the_bow(tmp_path):
     np.testing.assert_allclose(sum(parts.values()), res.series["ship_fx"], rtol=1e-9,
                                atol=1e-12 * np.max(np.abs(res.series["ship_fx"])))
     assert np.all(parts["ship_side"] == 0.0) and np.all(parts["ship_bottom"] == 0.0)
+    # the snapshots' impulses: the hull particles' mean forces from 0.125 to 0.25 s add up to the mean of the
+    # rows over that span (each row the mean over its output interval; the last interval is shorter), and the
+    # resistance along the hull integrates to it
+    from icesph.cases.icebreaker.hull_load import hull_load
+
+    load = hull_load(tmp_path / "run", cfg, span=(0.1, 0.3))
+    assert (load["first"], load["last"]) == pytest.approx((0.125, 0.25), abs=1e-3)
+    t = res.series["time"]
+    span = (t > load["first"] + 1e-9) & (t <= load["last"] + 1e-9)
+    r = np.average(-res.series["ship_fx"][span], weights=np.diff(t)[span[1:]])
+    assert r > 0 and load["R"] == pytest.approx(r, rel=1e-9)
+    edges, along = load["along"]
+    assert np.sum(along) * (edges[1] - edges[0]) == pytest.approx(r, rel=1e-9)
+    assert load["peak"] > 0 and load["peak_at"][0] < 0.5  # on the kept 0.5 m of the bow
 
 
 @pytest.mark.parametrize("override,match", [

@@ -91,7 +91,8 @@ class Diagnostics:
     step: :math:`M = \sum_d (X_d - X_{ref}) \times I_d / \Delta t` exactly, with the impulses :math:`I_d`),
     and ``b_ux, b_uy`` (``b_uz``): its prescribed displacement [m]. Each of the case's ``force_zones``
     (:class:`icesph.cases.common.ForceZone`) adds ``z_fx, z_fy`` (``z_fz``): the same mean force on that
-    part of its body only.
+    part of its body only. :attr:`impulse_total` keeps each body particle's impulse since
+    :attr:`impulse_since` (the snapshots' ``ice_impulse``), from which a time-averaged load map follows.
     A plastic material adds ``eps_p_max``, the largest accumulated plastic strain in the solid, and
     ``eps_p_max_x0, eps_p_max_y0`` (``_z0``): the reference position of the particle that holds it [m].
     Each of the case's ``monitors`` (:class:`icesph.cases.common.Monitor`) adds its own columns.
@@ -129,6 +130,10 @@ class Diagnostics:
                 raise ValueError(f"force zone {zone.name!r}: its selection has {keep.size} entries for the "
                                  f"{mine.size} particles of body {zone.body!r}")
             self._zone_index.append(mine[keep])
+        #: the ice's impulse on each body particle since ``impulse_since`` [N s] (float64, summed at each sample):
+        #: the mean force on a particle between two samples is the difference over the time between them
+        self.impulse_total = np.zeros((len(self._body_of), 3))
+        self.impulse_since = 0.0
         self.plastic = hasattr(model.material, "cohesion_at")
         F, dev = model.scalar, model.device
         self._energies, self._probe_kernel = _kernels(F, model.material.device(F))
@@ -203,6 +208,7 @@ class Diagnostics:
             dim = m.dim
             per_body = np.zeros((len(m.bodies), 3))
             impulse = self.body_impulse.numpy()[: len(self._body_of)].astype(np.float64)
+            self.impulse_total += impulse
             np.add.at(per_body, self._body_of, impulse)
             per_body_m = np.zeros((len(m.bodies), 3))
             if dim == 3:

@@ -178,6 +178,7 @@ class Simulation:
         """Everything that carries over between steps (see :mod:`icesph.io.checkpoint`)."""
         out = {f"state_{k}": v for k, v in self.state.to_numpy().items()}
         out.update({name: arr.numpy() for name, arr in self._carried().items()})
+        out["ice_impulse_total"] = self.diagnostics.impulse_total
         return out
 
     def _carried(self) -> dict:
@@ -190,7 +191,7 @@ class Simulation:
 
     def checkpoint_meta(self) -> dict:
         return {"step": self.step_count, "dt": self.dt, "last_sample_time": self.diagnostics.last_sample_time,
-                "particles": self.model.particle_count}
+                "particles": self.model.particle_count, "ice_impulse_since": self.diagnostics.impulse_since}
 
     def restore(self, arrays: dict, meta: dict) -> None:
         """Continue from a checkpoint of the same case (same particles and time step)."""
@@ -219,6 +220,13 @@ class Simulation:
         self.solver.neighbors.restore_cells()
         self.step_count = int(meta["step"])
         self.diagnostics.last_sample_time = float(meta["last_sample_time"])
+        diag = self.diagnostics
+        if "ice_impulse_total" in arrays and arrays["ice_impulse_total"].shape == diag.impulse_total.shape:
+            diag.impulse_total[...] = arrays["ice_impulse_total"]
+            diag.impulse_since = float(meta["ice_impulse_since"])
+        else:  # a checkpoint of a version that did not keep it: the bodies' impulses count from here
+            diag.impulse_total[...] = 0.0
+            diag.impulse_since = diag.last_sample_time
 
     def material_fields(self, arrays: dict) -> dict:
         """Per-particle material state for snapshots beyond stress and plastic strain (the cohesion)."""
@@ -226,6 +234,16 @@ class Simulation:
         if hasattr(mat, "cohesion_at"):
             return {"cohesion": mat.cohesion_at(arrays["particle_eps_p"]).astype(np.float64)}
         return {}
+
+    def load_fields(self) -> dict:
+        """``ice_impulse`` for snapshots: the ice's impulse on each body particle since
+        :attr:`Diagnostics.impulse_since` [N s] (n, 3), zero for the solid; empty for a case without bodies."""
+        m, diag = self.model, self.diagnostics
+        if not m.bodies or diag.body_impulse is None:
+            return {}
+        out = np.zeros((m.particle_count, 3))
+        out[m.solid_count:] = diag.impulse_total
+        return {"ice_impulse": out}
 
     def instability_message(self, code: int) -> str:
         x = self.state.particle_x.numpy()
@@ -368,7 +386,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
         "solid_particles": model.solid_count, "dt": dt, "steps": 0, "end_time": t_cfg.end_time,
     }
     columns = ["time", "step", "dt"] + sim.diagnostics.columns()
-    snaps = SnapshotWriter(out_dir, model.host["x0"], model.host["body"])
+    snaps = SnapshotWriter(out_dir, model.host["x0"], model.host["body"], [b.name for b in model.bodies])
     surfaces = SurfaceWriter(out_dir, model.host.get("surfaces", {}))
     try:
         if resume:
@@ -393,7 +411,8 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
         ts.write(row)
         if snapshot:
             arrays = sim.state.to_numpy()
-            snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))
+            snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays) | sim.load_fields(),
+                        {"ice_impulse_since": sim.diagnostics.impulse_since})
             surfaces.write(sim.step_count, sim.time)
 
     def checkpoint():
@@ -424,7 +443,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
                 if code:
                     status = "unstable"
                     arrays = sim.state.to_numpy()
-                    snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays))
+                    snaps.write(sim.step_count, sim.time, arrays, sim.material_fields(arrays) | sim.load_fields())
                     raise InstabilityError(
                         sim.instability_message(code)
                         + f" Everything up to here is kept in {out_dir}; the last snapshot holds the bad state."

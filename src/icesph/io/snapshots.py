@@ -6,8 +6,10 @@ complete files.
 Datasets (n particles): ``position`` (n, 3) [m], ``velocity`` (n, 3) [m/s], ``displacement`` (n, 3) [m],
 ``density`` (n,) [kg/m^3], ``stress`` (n, 9) Cauchy stress, tension positive, row-major [Pa],
 ``von_mises`` (n,) [Pa], ``pressure`` (n,) = -tr(sigma)/3 [Pa], ``body`` (n,) -1 for the solid else the
-body index, ``plastic_strain`` (n,) the accumulated plastic strain [-]; plus any material state arrays the
-run adds (``cohesion`` [Pa] for Drucker-Prager ice).
+body index (the attribute ``body_names``: the bodies' names in that order, comma-separated),
+``plastic_strain`` (n,) the accumulated plastic strain [-]; plus any material state arrays the run adds (``cohesion`` [Pa] for Drucker-Prager ice) and, with bodies, ``ice_impulse`` (n, 3): the ice's
+impulse on each body particle since the time in the attribute ``ice_impulse_since`` [N s] (zero for the
+solid): the mean ice force on a body particle between two snapshots is its difference over their times.
 """
 
 from __future__ import annotations
@@ -19,7 +21,21 @@ import numpy as np
 
 from .atomic import atomic_write_h5, atomic_write_text
 
-__all__ = ["SnapshotWriter"]
+__all__ = ["SnapshotWriter", "body_index"]
+
+
+def body_index(snapshot, name: str, default: int | None = None) -> int:
+    """The index of the body ``name`` in an open snapshot (h5py file); ``default`` for a snapshot written
+    before the names were kept (KeyError without one), counted from the last body where negative."""
+    names = snapshot.attrs.get("body_names", None)
+    if names is None:
+        if default is None:
+            raise KeyError(f"{snapshot.filename} does not name its bodies")
+        return default if default >= 0 else int(snapshot["body"][...].max()) + 1 + default
+    names = str(names).split(",") if str(names) else []
+    if name not in names:
+        raise KeyError(f"{snapshot.filename} has no body {name!r} (its bodies: {names})")
+    return names.index(name)
 
 
 def _von_mises(stress: np.ndarray) -> np.ndarray:
@@ -29,12 +45,13 @@ def _von_mises(stress: np.ndarray) -> np.ndarray:
 
 
 class SnapshotWriter:
-    def __init__(self, out_dir: str | Path, x0: np.ndarray, body: np.ndarray):
+    def __init__(self, out_dir: str | Path, x0: np.ndarray, body: np.ndarray, body_names: list[str] = ()):
         self.out_dir = Path(out_dir)
         self.folder = self.out_dir / "snapshots"
         self.folder.mkdir(parents=True, exist_ok=True)
         self.x0 = x0
         self.body = body
+        self.body_names = list(body_names)
         self.entries: list[tuple[float, str, list[tuple[str, str, int]]]] = []
 
     def adopt_existing(self, last_step: int) -> None:
@@ -54,7 +71,8 @@ class SnapshotWriter:
                 self.entries.append((float(h.attrs["time"]), f.name, layout))
         self._write_xdmf(len(self.body))
 
-    def write(self, step: int, time: float, state: dict[str, np.ndarray], extra: dict[str, np.ndarray] | None = None):
+    def write(self, step: int, time: float, state: dict[str, np.ndarray], extra: dict[str, np.ndarray] | None = None,
+              attrs: dict | None = None):
         name = f"snap_{step:09d}.h5"
         path = self.folder / name
         stress = state["particle_stress"].reshape(-1, 3, 3).astype(np.float64)
@@ -74,6 +92,9 @@ class SnapshotWriter:
         def fill(f):
             f.attrs["time"] = time
             f.attrs["step"] = step
+            f.attrs["body_names"] = ",".join(self.body_names)
+            for key, value in (attrs or {}).items():
+                f.attrs[key] = value
             for key, value in fields.items():
                 f.create_dataset(key, data=value)
             f.create_dataset("connectivity", data=np.arange(len(self.body), dtype=np.int32))

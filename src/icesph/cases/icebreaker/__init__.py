@@ -97,6 +97,18 @@ def _anchor(cfg, counts) -> np.ndarray:
     return anchor
 
 
+#: the ship's body index in snapshots that do not name their bodies (:func:`icesph.io.snapshots.body_index`):
+#: the last, since the build adds it after the clamps
+SHIP_INDEX = -1
+
+
+def hull_surface(cfg) -> TriangleMesh:
+    """The hull's surface at t = 0, placed where the case starts it (stem ``start_gap`` before the ice)."""
+    s = cfg.setup
+    return TriangleMesh.from_trimesh(hull_mesh(s.ship), label="setup.ship",
+                                     translate=(_ship_x0(s), 0.0, cfg.water.level - s.ship.draft))
+
+
 def resistance_window(cfg) -> tuple[float, float]:
     """(start, end) [s] of the resistance average: from the moment the stem has gone the bow's waterline
     length past the ice edge (the whole bow in the ice, the paper's "completely entered") to the end of the
@@ -122,7 +134,7 @@ def build(cfg, builder) -> CaseBuild:
         raise CaseError(f"setup.ship.draft = {s.ship.draft!r}: the hull does not reach below the ice "
                         f"({w.level - sheet.bottom:.4g} m under the water), so it meets only its edge")
     x0 = _ship_x0(s)
-    mesh = TriangleMesh.from_trimesh(hull_mesh(s.ship), label="setup.ship", translate=(x0, 0.0, w.level - s.ship.draft))
+    mesh = hull_surface(cfg)
     pts = shape_particles(mesh, dx, 3, 3)
     keep = pts[:, 2] < w.level + s.hull_top_margin
     if s.hull_keep_length > 0:
@@ -320,6 +332,18 @@ def details(run_dir, series, cfg) -> list[str]:
         span = "the window" if whole else f"{first:.4g} to {last:.4g} s of the window (the rows that record them)"
         lines.append(f"R by hull part over {span} (means of the samples, {total:.4g} N in all): " + ", ".join(
             f"{what} {parts[name]:.4g} N ({100 * parts[name] / total:.0f}%)" for name, what in HULL_ZONES))
+    from .hull_load import hull_load
+
+    load = hull_load(run_dir, cfg)
+    if load is not None:
+        t = np.asarray(series["time"], float)
+        span = ((t > load["first"] + 1e-9) & (t <= load["last"] + 1e-9))[1:]
+        mean = float(np.average(-np.asarray(series["ship_fx"])[1:][span], weights=np.diff(t)[span]))
+        lines.append(f"hull load over {load['first']:.4g} to {load['last']:.4g} s (snapshots; hull_load.png): "
+                     f"R = {load['R']:.4g} N from the hull particles' mean forces (timeseries.csv over the same "
+                     f"span: {mean:.4g} N); the largest mean pressure "
+                     f"{load['peak'] / 1e3:.3g} kPa, on the {load['peak_at'][2]} {load['peak_at'][0]:.3g} m aft of "
+                     f"the stem")
     if b:
         lines.append(f"breaking: {b['cracked_at_bow']} fully softened particles along the bow's path, {b['pieces']} "
                      f"pieces broken off, median size {b['piece_size_over_lc']:.3g} l_c"
@@ -332,7 +356,8 @@ def details(run_dir, series, cfg) -> list[str]:
 
 
 def postprocess(run_dir, series, cfg) -> list[Path]:
-    """R(t) with the window and its mean (Fig. 17); the breaking pattern in plan view at up to four snapshot
+    """R(t) with the window and its mean (Fig. 17); the window's mean ice load along and on the hull
+    (:mod:`icesph.cases.icebreaker.hull_load`); the breaking pattern in plan view at up to four snapshot
     times, and the bow's and the stern's region at the end (Figs. 14, 15), coloured by plastic strain."""
     from ...io.plots import plot_sheet, plt, save_figure
 
@@ -368,6 +393,11 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
                           name=f"breaking_pattern_{k}.png", xlim=sheet_x, ylim=sheet_y, section=0.6 * s.ship.beam)
         if path is not None:
             written.append(path)
+    from .hull_load import plot_hull_load
+
+    path = plot_hull_load(run_dir, cfg)
+    if path is not None:
+        written.append(path)
     if snaps:
         import h5py
 

@@ -26,7 +26,8 @@ from ...io.timeseries import read_timeseries
 from ...sweep import collect_all, completed_points
 from ...water import characteristic_length
 from ..studies import RESULTS
-from . import check, details, resistance_window
+from ...io.snapshots import body_index
+from . import SHIP_INDEX, check, details, resistance_window
 
 OUT = RESULTS / "icebreaker"
 
@@ -90,8 +91,8 @@ def far_field(folders, results: Path = OUT, quiet_fraction: float = 0.01) -> Pat
                 if not (start <= t <= end):
                     continue
                 x, v, eps, body = f["position"][...], f["velocity"][...], f["plastic_strain"][...], f["body"][...]
+                ship = body == body_index(f, "ship", SHIP_INDEX)
             ice = body < 0
-            ship = body == 0
             nbr = cKDTree(x).query_ball_point(x[ice], 2.0 * h, return_length=True).astype(float)
             quiet = (eps[ice] <= 0.0) & (np.linalg.norm(v[ice], axis=1) < quiet_fraction * s.speed)
             dist = cKDTree(x[ship]).query(x[ice], k=1)[0] / lc

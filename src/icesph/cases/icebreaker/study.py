@@ -5,7 +5,8 @@ sweeps in the DIRs (``icesph sweep icebreaker-reduced-60mm --vary setup.speed=..
 time may differ from point to point, so one folder a speed is fine) collected into the resistance table and
 the paper's Fig. 18 (``resistance.md``, ``resistance.png``), R against the stem's way into the ice
 (``penetration.md``, ``penetration.png``: :mod:`icesph.cases.icebreaker.penetration`), and for each point its
-check, its breaking measures and its pictures (R(t), plan views, the bow) under ``<case>_v<speed>/``.
+check, its breaking measures and its pictures (R(t), the hull's load, plan views, the bow; drawn again) under
+``<case>_v<speed>/``.
 
 ``python -m icesph.cases.icebreaker.study far-field DIR [DIR ...]``: how much of each run's step goes to
 ice far from the hull that moves little, from the snapshots inside the resistance window
@@ -27,7 +28,7 @@ from ...sweep import collect_all, completed_points
 from ...water import characteristic_length
 from ..studies import RESULTS
 from ...io.snapshots import body_index
-from . import SHIP_INDEX, check, details, resistance_window
+from . import SHIP_INDEX, check, details, postprocess, resistance_window
 
 OUT = RESULTS / "icebreaker"
 
@@ -62,8 +63,9 @@ def resistance_study(folders, results: Path = OUT) -> list[Path]:
         lines += ["", *[f"- {d}" for d in details(where, series, cfg)]]
         (folder / "check.md").write_text("\n".join(lines) + "\n")
         written.append(folder / "check.md")
+        postprocess(where, series, cfg)  # the pictures again, with this version (the hull's load and parts)
         for png in sorted(where.glob("*.png")):
-            if png.name.startswith(("ice_resistance", "breaking_")):
+            if png.name.startswith(("ice_resistance", "breaking_", "hull_load")):
                 shutil.copyfile(png, folder / png.name)
                 written.append(folder / png.name)
     return written

@@ -103,6 +103,17 @@ def test_collect_sweeps_tabulates_resistance_against_speed_for_each_thickness(tm
         assert float(row[5]) == pytest.approx(icebreaker.estimates(cfg)["lindqvist"], rel=1e-3)
         bow = {0.04: "0.60", 0.06: "0.60 (from 15 s)"}[cfg.setup.thickness] if cfg.setup.speed > 0.3 else "-"
         assert row[10].strip() == bow
+    # the thickness's effect at each speed: both thicknesses ran at 0.115 and 0.345 m/s, with the same R law
+    import re
+
+    ratios = [re.match(r"- V = ([\d.]+) m/s: R at H = 0.06 m over R at 0.04 m: ([\d.]+) \(Lindqvist ([\d.]+)", line)
+              for line in text.splitlines() if line.startswith("- V = ")]
+    assert len(ratios) == 2 and all(ratios)
+    for m in ratios:
+        cfgs = {cfg.setup.thickness: cfg for cfg, _, _ in points if cfg.setup.speed == float(m[1])}
+        assert float(m[2]) == pytest.approx(1.0, abs=0.02)
+        assert float(m[3]) == pytest.approx(icebreaker.estimates(cfgs[0.06])["lindqvist"]
+                                            / icebreaker.estimates(cfgs[0.04])["lindqvist"], abs=0.005)  # 3 digits
 
 
 @pytest.mark.parametrize("reduced, full", [("icebreaker-reduced", "icebreaker"),

@@ -446,6 +446,16 @@ def collect_sweeps(points, out) -> list[Path]:
                      f"{r['mean']:.4g} | {r['stderr']:.2g} | {r['lindqvist']:.4g} | {r['riska']:.4g} | "
                      f"{r['mean'] / r['lindqvist']:.3g} | {r['mean'] / r['riska']:.3g} | "
                      f"{r['mean'] * lam**3 / 1e3:.4g} | {r['bow']} | {r['folder']} |")
+    # the thickness's effect at each speed that has more than one thickness
+    for speed in sorted({r["speed"] for r in rows}):
+        same = [r for r in rows if abs(r["speed"] - speed) < 1e-12]
+        if len(same) > 1:
+            thin, thick = same[0], same[-1]
+            lines.append(f"- V = {speed:.4g} m/s: R at H = {thick['thickness']:g} m over R at {thin['thickness']:g} m: "
+                         f"{thick['mean'] / thin['mean']:.3g} (Lindqvist {thick['lindqvist'] / thin['lindqvist']:.3g}, "
+                         f"Riska {thick['riska'] / thin['riska']:.3g})")
+    if lines[-1].startswith("- "):
+        lines.insert(len(lines) - sum(1 for line in lines if line.startswith("- V = ")), "")
     written = [out / "resistance.md"]
     atomic_write_text(written[0], "\n".join(lines) + "\n")
     fig, ax = plt.subplots(figsize=(7, 4.5))

@@ -66,7 +66,7 @@ def plot_hull_load(run_dir, cfg, load: dict | None = None) -> Path | None:
     load = load if load is not None else hull_load(run_dir, cfg)
     if load is None:
         return None
-    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True, gridspec_kw={"height_ratios": [1.2, 1, 1.3]})
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True, gridspec_kw={"height_ratios": [1.2, 1, 1.3]})
     edges, along = load["along"]
     axes[0].step(edges[:-1], along, where="post", lw=1)
     axes[0].set_ylabel("resistance per length\n-dF_x/dx [N/m]")
@@ -80,7 +80,6 @@ def plot_hull_load(run_dir, cfg, load: dict | None = None) -> Path | None:
         e0, e1, p = load[name]
         mesh = ax.pcolormesh(e0, e1, p.T / 1e3, cmap="viridis", vmin=0.0, vmax=vmax / 1e3, shading="flat")
         ax.set_ylabel(label)
-        ax.set_aspect("equal")
         fig.colorbar(mesh, ax=ax, label="mean pressure [kPa]", fraction=0.03, pad=0.01)
     axes[2].set_xlabel("distance aft of the stem at the waterline [m]")
     return save_figure(fig, Path(run_dir) / "hull_load.png")

@@ -46,7 +46,10 @@ def test_cpu_graphs_match_the_serial_path(monkeypatch):
         pytest.skip("CPU graphs turned off")
     serial, _ = _plate_states(monkeypatch, "1", "0")
     one_graph, one_plan = _plate_states(monkeypatch, "1", "1")
-    assert one_plan._graphs is not None and one_plan._graphs[1] is None
+    # one thread: graphs without a worker's side, and the neighbour sort between them, run from Python
+    assert one_plan._graphs is not None
+    assert all(isinstance(e, launcher._Call) or e[1] is None for e in one_plan._graphs)
+    assert sum(isinstance(e, launcher._Call) for e in one_plan._graphs) == 1
     pooled, pool_plan = _plate_states(monkeypatch, "2", "0")
     before = launcher._CpuWorker.get().counters.numpy().copy() if launcher._CpuWorker._instance else np.zeros(8)
     graphed, graph_plan = _plate_states(monkeypatch, "2", "1")

@@ -227,34 +227,50 @@ class LaunchPlan:
             self._items.append(wp.launch(kernel, dim, inputs=[offset] + inputs, outputs=outputs, device=self.device,
                                          record_cmd=True))
 
-    def add_call(self, fn: Callable[[], None]) -> None:
-        """Add a plain call; it must consist of Warp operations that a CPU capture records (launches, a radix
-        sort, ...), since :meth:`compile` records it."""
-        self._items.append(fn)
+    def add_call(self, fn: Callable[[], None], cpu_graph: bool = True) -> None:
+        """Add a plain call. With ``cpu_graph``, it must consist of Warp operations that a CPU capture records
+        (launches, ...), since :meth:`compile` records it; without, the CPU graphs end before it and begin
+        again after it, and it runs from Python at every replay (a CUDA graph records it either way)."""
+        self._items.append(_Call(fn, cpu_graph))
 
     def compile(self) -> bool:
-        """On the CPU, record the plan as CPU graphs: the main and the worker thread's where launches are split
-        (see the module docstring), else one; returns whether it did. Later :meth:`run` calls replay them."""
+        """On the CPU, record the plan as CPU graphs: for each stretch between calls kept out of them, the main
+        and the worker thread's where launches are split (see the module docstring), else one; returns
+        whether it did. Later :meth:`run` calls replay them."""
         if self._graphs is not None:
             return True
         if wp.get_device(self.device).is_cuda or not cpu_graphs_enabled():
             return False
+        stretches, current = [], []
+        for item in self._items:
+            if isinstance(item, _Call) and not item.cpu_graph:
+                stretches += [current, item] if current else [item]
+                current = []
+            else:
+                current.append(item)
+        if current:
+            stretches.append(current)
         try:
-            if any(isinstance(i, tuple) for i in self._items):
-                worker = _CpuWorker.get()
-                self._graphs = (*self._capture(worker), worker)  # the graphs hold this worker's counters
-            else:  # nothing split (one thread, or a small model): one graph, still without Python per launch
-                with wp.ScopedCapture(device=self.device) as serial:
-                    self._run_items()
-                self._graphs = (serial.graph, None, None)
+            graphs = []
+            for stretch in stretches:
+                if isinstance(stretch, _Call):
+                    graphs.append(stretch)
+                elif any(isinstance(i, tuple) for i in stretch):
+                    worker = _CpuWorker.get()
+                    graphs.append((*self._capture(worker, stretch), worker))  # they hold this worker's counters
+                else:  # nothing split (one thread, or a small model): one graph, still without Python per launch
+                    with wp.ScopedCapture(device=self.device) as serial:
+                        self._run_items(stretch)
+                    graphs.append((serial.graph, None, None))
         except Exception as e:  # a Warp without CPU graphs (before 1.19) or without the sync kernels' builtins
             warnings.warn(f"icesph: CPU graphs unavailable ({e}); launching through a thread pool", stacklevel=2)
             return False
+        self._graphs = graphs
         return True
 
-    def _capture(self, worker: _CpuWorker):
+    def _capture(self, worker: _CpuWorker, items: list):
         with wp.ScopedCapture(device=self.device) as main:
-            for item in self._items:
+            for item in items:
                 if isinstance(item, tuple):
                     worker.post_go.launch()
                     item[1].launch()
@@ -262,7 +278,7 @@ class LaunchPlan:
                 else:
                     _run_serial(item)
         with wp.ScopedCapture(device=self.device) as side:
-            for item in self._items:
+            for item in items:
                 if isinstance(item, tuple):
                     worker.wait_go.launch()
                     item[0].launch()
@@ -271,16 +287,20 @@ class LaunchPlan:
 
     def run(self) -> None:
         if self._graphs is not None:
-            main, side, worker = self._graphs
-            if side is None:
-                wp.capture_launch(main)
-            else:
-                worker.run(main, side)
+            for entry in self._graphs:
+                if isinstance(entry, _Call):
+                    entry.fn()
+                    continue
+                main, side, worker = entry
+                if side is None:
+                    wp.capture_launch(main)
+                else:
+                    worker.run(main, side)
             return
-        self._run_items()
+        self._run_items(self._items)
 
-    def _run_items(self) -> None:
-        for item in self._items:
+    def _run_items(self, items: list | None = None) -> None:
+        for item in self._items if items is None else items:
             if isinstance(item, tuple):
                 future = _pool().submit(item[0].launch)
                 item[1].launch()
@@ -289,9 +309,19 @@ class LaunchPlan:
                 _run_serial(item)
 
 
+
+class _Call:
+    """A plain call of a plan, and whether CPU graphs may record it."""
+
+    __slots__ = ("fn", "cpu_graph")
+
+    def __init__(self, fn: Callable[[], None], cpu_graph: bool):
+        self.fn, self.cpu_graph = fn, cpu_graph
+
+
 def _run_serial(item) -> None:
     """Run one unsplit plan item: a recorded launch or a plain call."""
     if isinstance(item, wp.Launch):
         item.launch()
     else:
-        item()
+        item.fn()

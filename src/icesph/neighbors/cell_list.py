@@ -239,7 +239,10 @@ class NeighborList:
         _, _, bin_particles, clear_table, find_cell_ranges, _, _ = self._k
         n = self.n
         plan.add(bin_particles, n, [x, self._inv_cell, self._mask, self.rebuild], [self.keys, self.sorted_index])
-        plan.add_call(lambda: wp.utils.radix_sort_pairs(self.keys, self.sorted_index, n, end_bit=self._table_bits))
+        # outside the CPU graphs: Warp 1.20's CPU graph replay of a radix sort failed at random in a long test
+        # session ("radix-sort pointer resolution failed"), after the step's first launches had run
+        plan.add_call(lambda: wp.utils.radix_sort_pairs(self.keys, self.sorted_index, n, end_bit=self._table_bits),
+                      cpu_graph=False)
         plan.add(clear_table, self.table_size, [self.rebuild], [self.cell_start, self.cell_end])
         plan.add(find_cell_ranges, n, [self.keys, n, self.rebuild], [self.cell_start, self.cell_end])
 

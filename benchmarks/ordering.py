@@ -1,9 +1,11 @@
 """How much the order of the particles in memory costs on the CPU (not a test).
 
 A 3D ice block on a frictional floor (the numerics of benchmarks/memory.py), built three times with the
-same particles in three orders, each class (ice, floor) permuted within itself: the builder's lattice
-order (rows, then layers), the Morton order of their cells (icesph.neighbors.ordering), and a random order
-(what a long run of broken, mixed ice tends to, if nothing reorders it). The three are stepped in turn,
+same particles in four orders, each class (ice, floor) permuted within itself: the builder's lattice
+order (rows, then layers), the Morton order of their cells (icesph.neighbors.ordering), the order of the
+neighbour search's cell table (the slots of the cells of side 2h + skin: what reordering by the table at a
+rebuild would give), and a random order (what a long run of broken, mixed ice tends to, if nothing
+reorders it). The three are stepped in turn,
 ``--rounds`` times, in one invocation, one thread each; medians of particle-steps/s.
 
     python benchmarks/ordering.py                  # writes benchmarks/results/ordering.{md,json}
@@ -26,14 +28,14 @@ from pathlib import Path
 
 import numpy as np
 
-ORDERS = ("lattice", "morton", "random")
+ORDERS = ("lattice", "morton", "cell table", "random")
 
 
 def build(order: str, side: int, precision: str, search: str):
     from icesph.builder import ModelBuilder, lattice_box
     from icesph.integration import Solver, stable_time_step
     from icesph.integration.cuda_build import case_specialisations
-    from icesph.neighbors.ordering import morton_order
+    from icesph.neighbors.ordering import cell_slot_order, morton_order
     from icesph.state import Body
 
     spec = next(s for s in case_specialisations(dims=(3,), precisions=(precision,))
@@ -41,10 +43,14 @@ def build(order: str, side: int, precision: str, search: str):
     spec = dataclasses.replace(spec, options=dataclasses.replace(spec.options, neighbor_search=search))
     dx = 1.0 / side
     rng = np.random.default_rng(1)
+    n_all = len(lattice_box([0, 0, -3 * dx], [1, 1, 0.5], dx, 3))  # ice and floor: the table's size
+    reach = (2.0 + spec.options.neighbor_skin) * spec.h_over_dx * dx
 
     def ordered(x):
         if order == "morton":
             return x[morton_order(x, 2.0 * spec.h_over_dx * dx)]
+        if order == "cell table":
+            return x[cell_slot_order(x, reach, max(4, (n_all - 1).bit_length()))]
         if order == "random":
             return x[rng.permutation(len(x))]
         return x
@@ -131,7 +137,7 @@ def main():
     lines = [f"# Particle order and CPU speed: a 3D ice block on a floor, {n} particles, {args.precision}, "
              f"neighbour search \"{args.search}\"", "",
              f"Written by `{cmd}` ({cpu_threads()} thread(s), load average "
-             f"{' '.join(Path('/proc/loadavg').read_text().split()[:3])}): the same particles in three orders, "
+             f"{' '.join(Path('/proc/loadavg').read_text().split()[:3])}): the same particles in {len(ORDERS)} orders, "
              f"stepped in turn, {args.rounds} rounds of {args.steps} steps; medians.", "",
              "| order | particle-steps/s (median) | rounds | against lattice |", "|---|---|---|---|"]
     for o in ORDERS:

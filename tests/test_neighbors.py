@@ -67,3 +67,18 @@ def test_morton_order_interleaves_the_cell_bits():
     assert np.array_equal(np.sort(codes)[: 8], morton_codes(c[::-1][order[:8]] + 0.5, 1.0))
     with pytest.raises(ValueError, match="cells"):
         morton_codes(np.array([[0.0, 0, 0], [3.0e6, 0, 0]]), 1.0)
+
+
+def test_cell_slot_order_is_the_order_of_the_search_table(device):
+    # benchmarks/ordering.py times a reorder by the cell table with this host copy of the table's order; it
+    # must be the device's: the radix sort of the hashed cells (negative coordinates included), by index in a slot
+    from icesph.neighbors.ordering import cell_slot_order
+
+    rng = np.random.default_rng(5)
+    n = 3000
+    x = rng.uniform(-1.0, 1.0, size=(n, 3))
+    radius, skin = 0.1, 0.02
+    nl = NeighborList(n, 3, wp.float64, radius, 1, device, skin=skin, search="cells")
+    nl.build(wp.array(x, dtype=vec_type(wp.float64), device=device))
+    got = cell_slot_order(x, radius + skin, nl._table_bits)
+    assert np.array_equal(got, nl.sorted_index.numpy()[:n])

@@ -3,14 +3,16 @@
 Particles that are close in space and close in memory share cache lines on a CPU and coalesce on a GPU.
 :func:`morton_order` gives the permutation that sorts points by the Morton code of their cell (side
 ``cell``): the cells of a 2x2x2 block first, then the next block, recursively, so a neighbourhood stays
-within a few stretches of memory whatever the body's shape.
+within a few stretches of memory whatever the body's shape. :func:`cell_slot_order` is the order of the
+neighbour search's own cell table (:mod:`icesph.neighbors.cell_list`): what reordering the particles by the
+table at a rebuild would give.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["morton_codes", "morton_order"]
+__all__ = ["cell_slot_order", "morton_codes", "morton_order"]
 
 _BITS = 21  # per axis: 3 x 21 = 63 bits
 
@@ -39,3 +41,12 @@ def morton_order(x: np.ndarray, cell: float) -> np.ndarray:
     """The permutation (int64) that puts the points of ``x`` in the Morton order of their cells; points of
     one cell keep their order (a stable sort)."""
     return np.argsort(morton_codes(x, cell), kind="stable")
+
+
+def cell_slot_order(x: np.ndarray, cell: float, table_bits: int) -> np.ndarray:
+    """The permutation (int64) that sorts the points of ``x`` by the slot of their cell (side ``cell``) in a
+    cell table of ``2**table_bits`` slots, with the hash of :func:`icesph.neighbors.access.cell_funcs`, and
+    by index within a slot, as the search's radix sort orders them."""
+    c = np.floor(np.asarray(x, dtype=np.float64) / cell).astype(np.int64).astype(np.uint32)
+    h = (c[:, 0] * np.uint32(73856093)) ^ (c[:, 1] * np.uint32(19349663)) ^ (c[:, 2] * np.uint32(83492791))
+    return np.argsort(h & np.uint32((1 << table_bits) - 1), kind="stable")

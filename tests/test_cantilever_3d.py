@@ -5,7 +5,7 @@ restraint, so E, not the plane-strain E / (1 - nu^2) of the 2D case)."""
 import numpy as np
 import pytest
 
-from icesph.analysis import oscillation_period, relative_l2
+from icesph.analysis import oscillation_period
 from icesph.cases import cantilever
 from icesph.cases.cantilever.reference import timoshenko_first_period, timoshenko_tip_deflection
 from icesph.config import load_case

@@ -95,7 +95,7 @@ def test_error_in_the_case_file_still_names_the_file(tmp_path, capsys):
     assert main(["run", str(bad), "--set", "material.density=-1"]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: {bad}:"), err
-    assert f"\n  setup.tip_load = 'x'" in err and "\n  --set material.density=-1: material.density = -1" in err
+    assert "\n  setup.tip_load = 'x'" in err and "\n  --set material.density=-1: material.density = -1" in err
 
 
 def test_cli_bad_set_syntax(capsys):

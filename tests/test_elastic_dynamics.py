@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from icesph.analysis import oscillation_period
 from icesph.builder import ModelBuilder, lattice_box

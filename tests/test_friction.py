@@ -3,7 +3,6 @@ an inclined plane and on a moving belt."""
 
 import math
 
-import numpy as np
 import pytest
 
 from icesph.bodies import Box, shape_normals, shape_particles

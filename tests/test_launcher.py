@@ -9,7 +9,6 @@ graph. The counters then say that every split launch was met exactly once on bot
 
 import numpy as np
 import pytest
-import warp as wp
 
 from icesph.builder import ModelBuilder, lattice_box
 from icesph.integration import Solver, SolverOptions, stable_time_step

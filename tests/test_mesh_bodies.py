@@ -3,7 +3,6 @@ outward normals, the same particles as a built-in shape, moments about a referen
 errors for unusable files."""
 
 import math
-import warnings
 
 import numpy as np
 import pytest

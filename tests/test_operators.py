@@ -43,7 +43,7 @@ def test_gradient_is_exact_for_linear_velocity(dim, gradient, correction, device
         a[:, 2] = 0.0
     v = x @ a.T
     s0 = model.state(v)
-    s1 = solver.prime(s0, model.state())
+    solver.prime(s0, model.state())
     g = solver.grad_v.numpy()[: model.solid_count]
     assert np.max(np.abs(g - a)) < 1e-9
     model2, solver2, _ = _cloud(dim, device, gradient="sph", correction=False)

@@ -278,8 +278,6 @@ def winkler_load(out: Path, device: str) -> None:
     """The floating beam at a small and at a large load, the large one also with a thick freeboard (a light
     ice: the top stays dry without the dry-top model) and with the Gray artificial stress: which part of
     the water model or of the solver makes the response depart from the linear closed form."""
-    from . import floating_beam as fb
-
     variants = [(4.34, 900.0, 33.0, 0.0, 0.0), (52.0, 900.0, 33.0, 0.0, 0.0), (52.0, 500.0, 44.0, 0.0, 0.0),
                 (52.0, 900.0, 33.0, 0.3, 0.0), (4.34, 900.0, 33.0, 0.0, 2.0), (52.0, 900.0, 33.0, 0.0, 2.0)]
     rows = []

@@ -273,3 +273,23 @@ def test_sheet_width_study_pairs_widths_and_judges_the_two_percent_bar(tmp_path)
     assert "| 60 | 0.46 | 2.5 -> 3.5 | 0.775 -> 1.27 |" in md.read_text() and png.exists()
     with pytest.raises(ValueError, match="sheet_width"):
         write_sheet_width(points[:1], tmp_path / "none", "cmd")
+
+
+def test_study_refuses_what_is_not_a_sweep_folder_before_writing(tmp_path, capsys):
+    # `study resistance runs/ib60/v*` also matches the runs' logs: one line naming the path, exit 2, nothing
+    # written (not a traceback after the first folders were collected)
+    from icesph.cases.icebreaker.study import main
+
+    sweep = tmp_path / "v0.23"
+    sweep.mkdir()
+    (sweep / "sweep.json").write_text('{"points": [], "vary": []}')
+    log = tmp_path / "v0.23.log"
+    log.write_text("sweep point 0\n")
+    results = tmp_path / "results"
+    for folders, says in (([sweep, log], f"{log}: a file, not a sweep folder"),
+                          ([tmp_path / "absent"], "no such folder"),
+                          ([tmp_path], "no sweep.json there")):
+        assert main(["resistance", *map(str, folders), "--results", str(results)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error: ") and says in err and err.count("\n") == 1, err
+    assert not results.exists()

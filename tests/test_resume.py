@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from icesph.config import load_case
-from icesph.errors import OutputError
+from icesph.errors import CaseError, OutputError
 from icesph.io.timeseries import TimeSeriesWriter
 from icesph.run import run_case
 
@@ -296,3 +296,28 @@ def test_a_resume_that_records_more_columns_gives_the_earlier_rows_nan_in_them(r
         if name != last:
             assert np.array_equal(new[name][:n], ref[name]), name
     assert np.all(np.isnan(new[last][:n])) and np.all(np.isfinite(new[last][n:]))
+
+
+def test_a_run_without_a_terminal_logs_plain_progress_lines(tmp_path, monkeypatch):
+    # a batch job's log gets "progress: step k/N ..." lines (here at every output step), none at the end;
+    # with the bar on, none at all; a bad ICESPH_PROGRESS_SECONDS stops before the first step
+    from icesph.run import progress_line
+
+    cfg = load_case("cantilever", ["numerics.spacing=0.05", "time.end_time=0.01", "time.output_interval=0.002"])
+    lines = []
+    monkeypatch.setenv("ICESPH_PROGRESS_SECONDS", "0")
+    res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lines.append)
+    total = res.summary["steps"]
+    steps = [int(ln.split()[2].split("/")[0]) for ln in lines if ln.startswith("progress: ")]
+    assert steps and steps == sorted(steps) and steps[-1] < total
+    assert all(f"/{total} (" in ln for ln in lines if ln.startswith("progress: "))
+    lines.clear()
+    run_case(cfg, tmp_path / "bar", progress=True, plots=False, log=lines.append)
+    assert not [ln for ln in lines if ln.startswith("progress: ")]
+    assert progress_line(50, 200, 0.5, 1.0e3, 10) == \
+        "progress: step 50/200 (25.0%), t = 0.5 s, 1e+03 particle-steps/s, about 2 s left"
+    assert progress_line(0, 720000, 0.0, 1.0e3, 10).endswith("about 2.0 h left")
+    monkeypatch.setenv("ICESPH_PROGRESS_SECONDS", "soon")
+    with pytest.raises(CaseError, match="ICESPH_PROGRESS_SECONDS = 'soon'"):
+        run_case(cfg, tmp_path / "bad", progress=False, plots=False, log=lines.append)
+    assert not (tmp_path / "bad").exists()

@@ -45,6 +45,38 @@ _RUN_MARKERS = ("summary.json", "case.toml", "timeseries.csv", CHECKPOINT)
 # the first checkpoint comes after at most this much wall time [s], so that a run dying early loses little;
 # then every time.checkpoint_wall_seconds
 FIRST_CHECKPOINT_WALL_SECONDS = 60.0
+#: without a terminal (a log file, a batch job), a plain progress line this often [s of wall time];
+#: ICESPH_PROGRESS_SECONDS overrides it (0: at every output step)
+PROGRESS_LOG_SECONDS = 300.0
+
+
+def progress_log_seconds() -> float:
+    """The wall time between plain progress lines: ``ICESPH_PROGRESS_SECONDS`` or :data:`PROGRESS_LOG_SECONDS`."""
+    env = os.environ.get("ICESPH_PROGRESS_SECONDS")
+    if env is None:
+        return PROGRESS_LOG_SECONDS
+    try:
+        value = float(env)
+    except ValueError:
+        value = -1.0
+    if not value >= 0.0:
+        raise CaseError(f"ICESPH_PROGRESS_SECONDS = {env!r}: expected a number of seconds >= 0")
+    return value
+
+
+def progress_line(step: int, total: int, t: float, rate: float, particles: int) -> str:
+    """``progress: step k/N (p%), t = ... s, ... particle-steps/s, about ... left``, the rate this invocation's."""
+    left = (total - step) * particles / rate if rate > 0 else math.inf
+    if math.isinf(left):
+        eta = "time left unknown"
+    elif left < 120.0:
+        eta = f"about {left:.0f} s left"
+    elif left < 7200.0:
+        eta = f"about {left / 60:.0f} min left"
+    else:
+        eta = f"about {left / 3600:.1f} h left"
+    return (f"progress: step {step}/{total} ({100.0 * step / max(total, 1):.1f}%), t = {t:.6g} s, "
+            f"{rate:.3g} particle-steps/s, {eta}")
 
 
 @dataclass
@@ -358,6 +390,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     Raises OutputError before any work if the folder cannot be used (or, when resuming, holds no run),
     InstabilityError (after writing everything so far and a last snapshot) if the run blows up, and
     RunInterrupted after Ctrl-C or SIGTERM, once a checkpoint is written."""
+    report_gap = progress_log_seconds()  # a bad ICESPH_PROGRESS_SECONDS stops here, before any work
     out_dir = Path(out_dir)
     if resume and not (out_dir / CHECKPOINT).is_file():
         if not (out_dir / "case.toml").is_file():
@@ -420,6 +453,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
 
     if progress is None:
         progress = sys.stderr.isatty()
+    report_gap = None if progress else report_gap
     verb = f"resuming at step {sim.step_count} (t = {sim.time:.6g} s)" if resume else "starting"
     log(f"icesph {__version__}: case {cfg.case.name!r}, {model.particle_count} particles "
         f"({model.solid_count} solid), dt = {dt:.4g} s, {total} steps, device {sim.device}; {verb}")
@@ -428,6 +462,7 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     wall0 = _time.perf_counter()
     start_step = sim.step_count
     last_ckpt_step, last_ckpt_wall = sim.step_count, wall0
+    last_report = wall0
     ckpt_wall_gap = min(FIRST_CHECKPOINT_WALL_SECONDS, t_cfg.checkpoint_wall_seconds)  # early, then the schedule
     status = "completed"
     try:
@@ -465,9 +500,12 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
                         f"{signals.caught} at step {sim.step_count} (t = {sim.time:.6g} s): checkpoint written; "
                         f"resume with: icesph run --resume {out_dir}"
                     )
-                wall = _time.perf_counter() - wall0
-                bar.update(task, completed=sim.step_count, t=sim.time,
-                           rate=model.particle_count * (sim.step_count - start_step) / max(wall, 1e-9))
+                now = _time.perf_counter()
+                rate = model.particle_count * (sim.step_count - start_step) / max(now - wall0, 1e-9)
+                bar.update(task, completed=sim.step_count, t=sim.time, rate=rate)
+                if report_gap is not None and now - last_report >= report_gap and sim.step_count < total:
+                    log(progress_line(sim.step_count, total, sim.time, rate, model.particle_count))
+                    last_report = now
             checkpoint()  # the end state: `--resume DIR --end-time T` extends a finished run
     except OSError as e:
         status = "failed"

@@ -1,11 +1,11 @@
 """How much the order of the particles in memory costs on the CPU (not a test).
 
-A 3D ice block on a frictional floor (the numerics of benchmarks/memory.py), built three times with the
+A 3D ice block on a frictional floor (the numerics of benchmarks/memory.py), built four times with the
 same particles in four orders, each class (ice, floor) permuted within itself: the builder's lattice
 order (rows, then layers), the Morton order of their cells (icesph.neighbors.ordering), the order of the
 neighbour search's cell table (the slots of the cells of side 2h + skin: what reordering by the table at a
 rebuild would give), and a random order (what a long run of broken, mixed ice tends to, if nothing
-reorders it). The three are stepped in turn,
+reorders it). The four are stepped in turn,
 ``--rounds`` times, in one invocation, one thread each; medians of particle-steps/s.
 
     python benchmarks/ordering.py                  # writes benchmarks/results/ordering.{md,json}

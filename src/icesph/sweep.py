@@ -151,6 +151,18 @@ def run_sweep(case: str, vary: list[str], out: str | Path, *, overrides: list[st
     return counts
 
 
+def require_sweep_folders(folders) -> None:
+    """Raise OutputError, naming the path, unless every one of ``folders`` is a sweep folder (holds
+    :data:`PLAN`); a shell pattern such as ``runs/ib60/v*`` also matches the runs' log files beside them."""
+    for f in map(Path, folders):
+        if f.is_file():
+            raise OutputError(f"{f}: a file, not a sweep folder (the folder that icesph sweep --out wrote)")
+        if not f.is_dir():
+            raise OutputError(f"{f}: no such folder; expected a sweep folder (icesph sweep --out)")
+        if not (f / PLAN).is_file():
+            raise OutputError(f"{f}: no {PLAN} there; expected a sweep folder (icesph sweep --out)")
+
+
 def collect(out: str | Path) -> Path:
     """Write ``out/sweep.csv`` (module docstring) and return its path."""
     from .cases.registry import case_module
@@ -158,8 +170,10 @@ def collect(out: str | Path) -> Path:
     from .io.timeseries import read_timeseries
 
     out = Path(out)
-    if not (out / PLAN).is_file():
-        raise OutputError(f"--collect {out}: no {PLAN} there; is it a sweep folder?")
+    try:
+        require_sweep_folders([out])
+    except OutputError as e:
+        raise OutputError(f"--collect {e}") from None
     plan = json.loads((out / PLAN).read_text())
     keys = [item.partition("=")[0].strip() for item in plan["vary"]]
     rows, metrics = [], []

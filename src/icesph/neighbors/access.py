@@ -38,6 +38,10 @@ SEARCHES = ("list", "cells")
 
 EMPTY = -1
 
+#: the multipliers of the cell hash (x, y, z), shared by the device and the host copy of the table's order
+#: (:func:`icesph.neighbors.ordering.cell_slot_order`)
+HASH_X, HASH_Y, HASH_Z = 73856093, 19349663, 83492791
+
 
 @functools.cache
 def cell_funcs(F):
@@ -53,9 +57,9 @@ def cell_funcs(F):
 
     @wp.func
     def hash_cell(c: wp.vec3i, mask: wp.uint32) -> int:
-        hx = wp.uint32(c[0]) * wp.uint32(73856093)
-        hy = wp.uint32(c[1]) * wp.uint32(19349663)
-        hz = wp.uint32(c[2]) * wp.uint32(83492791)
+        hx = wp.uint32(c[0]) * wp.uint32(HASH_X)
+        hy = wp.uint32(c[1]) * wp.uint32(HASH_Y)
+        hz = wp.uint32(c[2]) * wp.uint32(HASH_Z)
         return int((hx ^ hy ^ hz) & mask)
 
     return cell_of, hash_cell

@@ -48,5 +48,7 @@ def cell_slot_order(x: np.ndarray, cell: float, table_bits: int) -> np.ndarray:
     cell table of ``2**table_bits`` slots, with the hash of :func:`icesph.neighbors.access.cell_funcs`, and
     by index within a slot, as the search's radix sort orders them."""
     c = np.floor(np.asarray(x, dtype=np.float64) / cell).astype(np.int64).astype(np.uint32)
-    h = (c[:, 0] * np.uint32(73856093)) ^ (c[:, 1] * np.uint32(19349663)) ^ (c[:, 2] * np.uint32(83492791))
+    from .access import HASH_X, HASH_Y, HASH_Z
+
+    h = (c[:, 0] * np.uint32(HASH_X)) ^ (c[:, 1] * np.uint32(HASH_Y)) ^ (c[:, 2] * np.uint32(HASH_Z))
     return np.argsort(h & np.uint32((1 << table_bits) - 1), kind="stable")

@@ -35,7 +35,7 @@ import numpy as np
 
 from ...io.timeseries import read_timeseries
 from ...errors import OutputError
-from ...sweep import PLAN as SWEEP_PLAN, collect_all, completed_points
+from ...sweep import collect_all, completed_points, require_sweep_folders
 from ...water import characteristic_length
 from ..studies import RESULTS
 from ...io.snapshots import body_index
@@ -156,18 +156,6 @@ def sheet_width(folders, results: Path = OUT) -> list[Path]:
     return write_sheet_width(_series(folders), results, _command())
 
 
-def _check_folders(folders) -> None:
-    """Every folder must be a sweep folder (``icesph sweep --out``), checked before any study starts writing:
-    a shell pattern such as ``runs/ib60/v*`` also matches the runs' log files beside them."""
-    for f in map(Path, folders):
-        if f.is_file():
-            raise OutputError(f"{f}: a file, not a sweep folder (the folder that icesph sweep --out wrote)")
-        if not f.is_dir():
-            raise OutputError(f"{f}: no such folder; expected a sweep folder (icesph sweep --out)")
-        if not (f / SWEEP_PLAN).is_file():
-            raise OutputError(f"{f}: no {SWEEP_PLAN} there; expected a sweep folder (icesph sweep --out)")
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m icesph.cases.icebreaker.study")
     parser.add_argument("study", choices=["resistance", "far-field", "water-drag", "sheet-width"])
@@ -175,7 +163,7 @@ def main(argv=None) -> int:
     parser.add_argument("--results", default=str(OUT))
     args = parser.parse_args(argv)
     try:
-        _check_folders(args.folders)
+        require_sweep_folders(args.folders)  # before any study starts writing
     except OutputError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -1,13 +1,14 @@
 """Mutation check: does a plainly wrong physics term make at least one test fail? (Not part of the suite.)
 
-Each physics term of the step is mutated once or twice by hand (a sign flip or a factor of two) in a copy of
+Each physics term of the step (and of the resistance estimates and the resistance window's error) is mutated
+once or twice by hand (a sign flip, a factor of two or a wrong power) in a copy of
 ``src/`` and ``tests/`` under a scratch folder, the test files that should notice are run there (stopping at
 the first failure), and the copy is restored. The table goes to ``docs/results/mutations.md``.
 
     ICESPH_THREADS=1 .venv/bin/python tests/mutation_check.py [--only NAME ...] [--scratch DIR]
 
 A mutation "survives" when every listed test passes with it in place; the table says which test caught the
-others. Runtime: about a minute per mutation on one core (the kernels recompile).
+others. Runtime: 2 to 25 s per mutation on one core (the kernels recompile).
 """
 
 from __future__ import annotations
@@ -30,6 +31,13 @@ WATER = "tests/test_water.py"
 FRICTION = "tests/test_friction.py"
 DP = "tests/test_drucker_prager.py"
 ELASTIC = "tests/test_elastic_dynamics.py"
+OBJECTIVE = "tests/test_material_objectivity.py"
+OPERATORS = "tests/test_operators.py"
+BODIES = "tests/test_bodies.py"
+LOADS = "tests/test_body_loads.py"
+KERNEL = "tests/test_kernel_function.py"
+ESTIMATES = "tests/test_resistance_estimates.py"
+WINDOW = "tests/test_icebreaker.py::test_window_starts_when_the_bow_is_in_and_block_errors_shrink_with_noise"
 
 #: (name, term, what, file, old, new, test files in the order they are run)
 MUTATIONS = [
@@ -102,6 +110,57 @@ MUTATIONS = [
     ("softening-x2", "return map (Drucker-Prager)", "the cohesion softens twice as fast",
      "src/icesph/materials/drucker_prager.py", "return wp.max(mp.residual, mp.cohesion - mp.softening * eps_p)",
      "return wp.max(mp.residual, mp.cohesion - F(2.0) * mp.softening * eps_p)", [DP]),
+    ("jaumann-sign", "Jaumann stress rate", "the spin term sigma Omega - Omega sigma (the stress turns against the body)",
+     "src/icesph/materials/objective.py", "return omega * sigma - sigma * omega",
+     "return sigma * omega - omega * sigma", [OBJECTIVE]),
+    ("hooke-bulk-x2", "stress rate (Hooke)", "2K instead of K on the volumetric strain rate",
+     "src/icesph/materials/objective.py", "+ bulk_modulus * tr * eye", "+ F(2.0) * bulk_modulus * tr * eye",
+     [OBJECTIVE]),
+    ("sfdi-x2", "SFDI (Eq. 8)", "N_i doubled (the gradient halved)",
+     "src/icesph/sph/rates.py", "nmat += wp.outer(-xij, b)", "nmat += F(2.0) * wp.outer(-xij, b)", [OPERATORS]),
+    ("sfdi-transpose", "SFDI (Eq. 8)", "A_i = sum x_ji (x) (v_j - v_i) W / r^2 (L transposed: the spin flipped)",
+     "src/icesph/sph/rates.py", "lhs += wp.outer(vji, b)", "lhs += wp.outer(b, vji)", [OPERATORS]),
+    ("correction-x2", "kernel-gradient correction", "the correction matrix B built from twice the sum",
+     "src/icesph/sph/rates.py", "bmat += vol * wp.outer(-xij, gradw)", "bmat += F(2.0) * vol * wp.outer(-xij, gradw)",
+     [OPERATORS, PAIRS]),
+    ("artstress-sign", "artificial stress (Eq. 6)", "R = +eps sigma / rho^2 on the tensile principal stresses",
+     "src/icesph/sph/artificial_stress.py", "scale = -eps / (rho * rho)", "scale = eps / (rho * rho)", [OPERATORS]),
+    ("artstress-pair-sign", "artificial stress (Eq. 6)", "T_ij = S_i + S_j - f^n (R_i + R_j)",
+     "src/icesph/sph/pair.py", "t = t + fn * (r_i + art_stress[j])", "t = t - fn * (r_i + art_stress[j])",
+     [OPERATORS, PAIRS]),
+    ("artstress-exponent", "artificial stress (Eq. 6)", "f_ij^(n+1) instead of f_ij^n",
+     "src/icesph/sph/pair.py", "        fn = F(1.0)\n", "        fn = f\n", [OPERATORS, PAIRS]),
+    ("dummy-x2", "dummy particles (Eq. 9)", "the dummy stress twice the Shepard mean of the ice's",
+     "src/icesph/boundaries/dummy.py", "s = acc / wsum", "s = F(2.0) * acc / wsum", [OPERATORS, BODIES]),
+    ("bodyforce-sign", "ice force on a body (Eq. 10)", "the pair forces summed with their sign flipped",
+     "src/icesph/bodies/forces.py", "                acc += fij\n", "                acc -= fij\n", [BODIES, LOADS]),
+    ("bodyforce-x2", "ice force on a body (Eq. 10)", "the impulse per step counted twice",
+     "src/icesph/bodies/forces.py", "(p.dt * mass[i]) * acc", "(F(2.0) * p.dt * mass[i]) * acc", [BODIES, LOADS]),
+    ("bodyforce-pull", "ice force on a body (Eq. 10)", "a frictionless body also pulled by the ice (max instead of min)",
+     "src/icesph/bodies/forces.py", "q = wp.min(wp.dot(fij, nc), F(0.0))", "q = wp.max(wp.dot(fij, nc), F(0.0))",
+     [BODIES, LOADS]),
+    ("kernel3d-x2", "cubic B-spline kernel", "sigma_3 = 2 / (pi h^3)",
+     "src/icesph/sph/kernel_function.py", "return 1.0 / (math.pi * h**3)", "return 2.0 / (math.pi * h**3)", [KERNEL]),
+    ("lindqvist-bending-x2", "Lindqvist (1989)", "the bending term with 27/32 instead of 27/64",
+     "src/icesph/resistance/estimates.py", "(27.0 / 64.0)", "(27.0 / 32.0)", [ESTIMATES]),
+    ("lindqvist-speed-x2", "Lindqvist (1989)", "the crushing-and-bending speed factor 1 + 2.8 V / sqrt(g h)",
+     "src/icesph/resistance/estimates.py", "1.4 * speed", "2.8 * speed", [ESTIMATES]),
+    ("lindqvist-submersion-speed", "Lindqvist (1989)", "the submersion speed factor 1 + 4.7 V / sqrt(g L)",
+     "src/icesph/resistance/estimates.py", "9.4 * speed", "4.7 * speed", [ESTIMATES]),
+    ("riska-f1-x2", "Riska et al. (1997)", "f1 doubled (the parallel midbody's term)",
+     "src/icesph/resistance/estimates.py", "(0.23, 4.58, 1.47, 0.29)", "(0.46, 4.58, 1.47, 0.29)", [ESTIMATES]),
+    ("riska-stem-sign", "Riska et al. (1997)", "the stem-angle factor of C2 with its sign flipped",
+     "src/icesph/resistance/estimates.py", "(1.0 + 0.063 * phi)", "(1.0 - 0.063 * phi)", [ESTIMATES]),
+    ("apex-sign", "return map (Drucker-Prager)", "the apex return moves the mean stress the wrong way",
+     "src/icesph/materials/drucker_prager.py", "return (p_tr - K * dev) * eye, eps",
+     "return (p_tr + K * dev) * eye, eps", [DP]),
+    ("kick-x2", "time integration", "the velocity kick over two steps' worth of acceleration",
+     "src/icesph/sph/momentum.py", "vn = v[i] + kick * (a[i] + acc)", "vn = v[i] + F(2.0) * kick * (a[i] + acc)",
+     [ELASTIC]),
+    ("gravity-sign", "gravity", "gravity along +up",
+     "src/icesph/sph/momentum.py", "acc += p.gravity", "acc -= p.gravity", [PAIRS]),
+    ("block-average-error", "resistance window", "the block means' standard error over blocks, not sqrt(blocks)",
+     "src/icesph/analysis.py", "/ np.sqrt(blocks)", "/ blocks", [WINDOW]),
 ]
 
 
@@ -159,8 +218,9 @@ def main(argv=None) -> int:
     lines = [
         "Produced by `ICESPH_THREADS=1 .venv/bin/python tests/mutation_check.py`.",
         "",
-        "Each physics term of the step mutated once at a time in a copy of the source (a sign flip or a factor of "
-        "two), the listed test files run with `pytest -x`, the copy restored. `caught` names the first test that "
+        "Each physics term of the step, of the resistance estimates and of the resistance window's error mutated "
+        "once at a time in a copy of the source (a sign flip, a factor of two or a wrong power), the listed test "
+        "files run with `pytest -x`, the copy restored. `caught` names the first test that "
         "failed; `survived` means every listed test passed with the mutation in place.",
         "",
         "Unmutated copy, all the listed files: " + ("all pass" if verdict == "survived" else f"{verdict} {where}"),

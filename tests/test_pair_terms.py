@@ -2,6 +2,8 @@
 
 * continuity (paper Eq. 5): a linear velocity field v = L x gives drho/dt = -rho tr(L) inside the body;
 * XSPH (paper Eq. 7) and Monaghan's viscosity for one pair of particles, written out by hand;
+* the artificial stress of Eq. 6, f_ij^n (R_i + R_j), for one pair of stressed particles by hand, with R from
+  numpy's eigen-decomposition;
 * the stress divergence of Eq. 6 with the kernel correction: a linear stress field gives a = div(sigma)/rho
   exactly where the correction matrices are uniform (the corrected gradient of a linear field is exact);
 * the hydrostatic initial stress in 3D and along a tilted up axis: a floating block deep inside is in
@@ -141,6 +143,45 @@ def test_viscosity_of_one_pair_by_hand(approach, device):
     else:
         assert np.abs(a).max() == 0.0
     assert np.allclose(a[1], -a[0], rtol=1e-12, atol=1e-12)
+
+
+def _tensile_part(sigma, eps, rho):
+    """R = Q diag(-eps s_a / rho^2 where s_a > 0) Q^T (Gray, Monaghan & Swift 2001), by numpy's eigh."""
+    d, q = np.linalg.eigh(sigma)
+    return q @ np.diag(np.where(d > 0, -eps * d / rho**2, 0.0)) @ q.T
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_artificial_stress_of_one_pair_by_hand(dim, device):
+    # Eq. 6 for a pair at rest: a_i = m_j (S_i + S_j + f^n (R_i + R_j)) grad_i W_ij with S = sigma / rho^2,
+    # f = W(r) / W(dx), eps = 0.3, n = 4 (the paper's values). Two different stresses with one compressive
+    # principal stress each, so R keeps only the tensile ones. The pair's B is singular (one neighbour), so
+    # the correction is off and S is sigma / rho^2. The artificial part moves a_i by well over a tenth, and
+    # it is checked to 1e-10: a sign or a power of f wrong in it shows.
+    eps, n = 0.3, 4
+    x = np.array([[0.0, 0.0, 0.0], [1.05 * DX, 0.4 * DX, 0.3 * DX if dim == 3 else 0.0]])
+    s0 = np.array([[4.0, 1.5, 0.5], [1.5, -2.0, 0.3], [0.5, 0.3, 1.0]]) * 1e5
+    s1 = np.array([[-1.0, 0.7, -0.4], [0.7, 3.0, 0.2], [-0.4, 0.2, 2.0]]) * 1e5
+    if dim == 2:
+        for s in (s0, s1):
+            s[2, :2] = s[:2, 2] = 0.0
+    sigma = np.stack([s0, s1])
+    model, v0, _ = _model(x, None, sigma, dim=dim, device=device)
+    opts = dict(xsph_eps=0.0, stress_eps=eps, stress_n=n)
+    a = Solver(model, SolverOptions(**opts), 1e-6).prime(model.state(v0), model.state()).particle_a.numpy()
+    plain = Solver(model, SolverOptions(**dict(opts, stress_eps=0.0)), 1e-6)
+    a_plain = plain.prime(model.state(v0), model.state()).particle_a.numpy()
+    h, rho = HDX * DX, MAT.density
+    xij = x[0] - x[1]
+    r = np.linalg.norm(xij)
+    gw = _dwdr(r, h, dim) / r * xij
+    f = _w(r, h, dim) / _w(DX, h, dim)
+    m = rho * DX**dim
+    t = (s0 + s1) / rho**2 + f**n * (_tensile_part(s0, eps, rho) + _tensile_part(s1, eps, rho))
+    expect = m * t @ gw
+    assert np.allclose(a[0], expect, rtol=1e-10, atol=0), (a[0], expect)
+    assert np.allclose(a[1], -a[0], rtol=1e-10, atol=0)
+    assert np.linalg.norm(a[0] - a_plain[0]) > 0.1 * np.linalg.norm(a_plain[0])
 
 
 @pytest.mark.parametrize("dim", [2, 3])

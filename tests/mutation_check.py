@@ -1,6 +1,7 @@
 """Mutation check: does a plainly wrong physics term make at least one test fail? (Not part of the suite.)
 
-Each physics term of the step (and of the resistance estimates and the resistance window's error) is mutated
+Each physics term of the step (and of the resistance estimates, the resistance window's error and
+the breaking pattern's measures) is mutated
 once or twice by hand (a sign flip, a factor of two or a wrong power) in a copy of
 ``src/`` and ``tests/`` under a scratch folder, the test files that should notice are run there (stopping at
 the first failure), and the copy is restored. The table goes to ``docs/results/mutations.md``.
@@ -37,6 +38,7 @@ BODIES = "tests/test_bodies.py"
 LOADS = "tests/test_body_loads.py"
 KERNEL = "tests/test_kernel_function.py"
 ESTIMATES = "tests/test_resistance_estimates.py"
+BREAKING = "tests/test_icebreaker.py::test_breaking_measures_a_made_up_channel_and_pieces_exactly"
 WINDOW = "tests/test_icebreaker.py::test_window_starts_when_the_bow_is_in_and_block_errors_shrink_with_noise"
 
 #: (name, term, what, file, old, new, test files in the order they are run)
@@ -161,6 +163,15 @@ MUTATIONS = [
      "src/icesph/sph/momentum.py", "acc += p.gravity", "acc -= p.gravity", [PAIRS]),
     ("block-average-error", "resistance window", "the block means' standard error over blocks, not sqrt(blocks)",
      "src/icesph/analysis.py", "/ np.sqrt(blocks)", "/ blocks", [WINDOW]),
+    ("channel-half", "breaking pattern (check)", "the channel's width taken as its half width",
+     "src/icesph/cases/icebreaker/__init__.py", 'out["channel_over_beam"] = 2.0 * half / s.ship.beam',
+     'out["channel_over_beam"] = half / s.ship.beam', [BREAKING]),
+    ("piece-size-layers", "breaking pattern (check)", "a piece's plan area counted over its layers too",
+     "src/icesph/cases/icebreaker/__init__.py", "np.sqrt(sizes[ids - 1] / counts[-1])", "np.sqrt(sizes[ids - 1])",
+     [BREAKING]),
+    ("submerged-depth", "breaking pattern (check)", "submerged counted from the sheet's bottom, not H below it",
+     "src/icesph/cases/icebreaker/__init__.py", "np.sum(z < bottom - s.thickness)", "np.sum(z < bottom)",
+     [BREAKING]),
 ]
 
 
@@ -218,7 +229,7 @@ def main(argv=None) -> int:
     lines = [
         "Produced by `ICESPH_THREADS=1 .venv/bin/python tests/mutation_check.py`.",
         "",
-        "Each physics term of the step, of the resistance estimates and of the resistance window's error mutated "
+        "Each physics term of the step, of the resistance estimates, of the resistance window's error and of the breaking pattern's measures mutated "
         "once at a time in a copy of the source (a sign flip, a factor of two or a wrong power), the listed test "
         "files run with `pytest -x`, the copy restored. `caught` names the first test that "
         "failed; `survived` means every listed test passed with the mutation in place.",

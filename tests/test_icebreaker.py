@@ -293,3 +293,64 @@ def test_study_refuses_what_is_not_a_sweep_folder_before_writing(tmp_path, capsy
         err = capsys.readouterr().err
         assert err.startswith("error: ") and says in err and err.count("\n") == 1, err
     assert not results.exists()
+
+
+def test_breaking_measures_a_made_up_channel_and_pieces_exactly(tmp_path):
+    # A last snapshot made by hand on the sheet's lattice (H/2: two layers), with the stem 2.5 m into a 3 m
+    # sheet: a cracked strip |y| < 0.5 m from the entry edge to the stem; inside it three intact squares of
+    # 10, 8 and 6 cells (pieces; their median side 0.16 m) and one cell (below the smallest piece, H^2 / dx^2
+    # particles, so not counted). The 10-cell square is pushed 0.12 m down (submerged: more than H below the
+    # sheet's bottom), the 8-cell one 0.03 m (less than that), the 6-cell one 0.25 m (also deeper than half
+    # the draft); the one cell is thrown 0.2 m off the sheet's side; two hull particles must not count. Every
+    # figure of the check follows from the construction: the channel's edge is the first intact row,
+    # |y| = 0.5 + dx/2.
+    import h5py
+
+    from icesph.materials import material_from_config
+    from icesph.water import characteristic_length
+
+    cfg = load_case("icebreaker", ["setup.sheet_length=3.0", "setup.sheet_width=1.2", "numerics.spacing=0.02"])
+    s, dx, H = cfg.setup, cfg.numerics.spacing, cfg.setup.thickness
+    nx, ny, nz = round(s.sheet_length / dx), round(s.sheet_width / dx), round(H / dx)
+    i, j, k = (a.ravel() for a in np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij"))
+    bottom = cfg.water.level - H * cfg.material.density / cfg.water.density
+    x0 = np.stack([(i + 0.5) * dx, -0.5 * s.sheet_width + (j + 0.5) * dx, bottom + (k + 0.5) * dx], axis=1)
+    stem = 2.5
+    time = (stem + s.start_gap) / s.speed
+    softened = material_from_config(cfg.material).softened_strain
+    strip = (np.abs(x0[:, 1]) < 0.5) & (x0[:, 0] < stem)
+    eps = np.where(strip, 2.0 * softened, 0.0)
+    disp = np.zeros_like(x0)
+
+    def square(i0, j0, n):
+        return (i >= i0) & (i < i0 + n) & (j >= j0) & (j < j0 + n)
+
+    pieces = {10: square(20, 25, 10), 8: square(50, 26, 8), 6: square(80, 27, 6), 1: square(100, 30, 1)}
+    for sel in pieces.values():
+        eps[sel] = 0.0
+    disp[pieces[10], 2] = -0.12
+    disp[pieces[6], 2] = -0.25
+    disp[pieces[8], 2] = -0.03  # below the sheet's bottom, but by less than H: not submerged
+    disp[pieces[1], 1] = 0.5 * s.sheet_width + 0.2
+    hull = np.array([[stem - 0.1, 0.0, -0.3], [stem - 0.5, 0.4, -0.2]])  # inside the channel, deep down
+    position = np.concatenate([x0 + disp, hull])
+    (tmp_path / "snapshots").mkdir()
+    with h5py.File(tmp_path / "snapshots" / "snap_000001.h5", "w") as f:
+        f["position"] = position
+        f["displacement"] = np.concatenate([disp, np.zeros_like(hull)])
+        f["plastic_strain"] = np.concatenate([eps, np.zeros(len(hull))])
+        f["body"] = np.concatenate([np.full(len(x0), -1), np.zeros(len(hull), dtype=int)])
+        f.attrs["time"] = time
+    b = icebreaker.breaking(tmp_path, cfg)
+    lc = characteristic_length(cfg.material.youngs_modulus, cfg.material.poisson_ratio, H, cfg.water.density,
+                               abs(cfg.physics.gravity[2]))
+    assert b["stem_x"] == pytest.approx(stem, rel=1e-12)
+    assert b["ice"] == len(x0)
+    assert b["pieces"] == 3
+    assert b["piece_size_over_lc"] == pytest.approx(8 * dx / lc, rel=1e-12)
+    assert b["channel_over_beam"] == pytest.approx(2 * (0.5 + 0.5 * dx) / s.ship.beam, rel=1e-12)
+    intact_in_strip = sum(int(np.sum(sel)) for sel in pieces.values())
+    assert b["cracked_at_bow"] == int(np.sum(strip)) - intact_in_strip
+    assert b["submerged"] == nz * (10 * 10 + 6 * 6)
+    assert b["at_bilge"] == nz * 6 * 6
+    assert b["thrown"] == nz

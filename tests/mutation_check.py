@@ -172,6 +172,18 @@ MUTATIONS = [
     ("submerged-depth", "breaking pattern (check)", "submerged counted from the sheet's bottom, not H below it",
      "src/icesph/cases/icebreaker/__init__.py", "np.sum(z < bottom - s.thickness)", "np.sum(z < bottom)",
      [BREAKING]),
+    ("drag-sign", "water drag", "the drag pushes along the velocity relative to the current",
+     "src/icesph/water/forces.py", "return ratio * (g_mag * up - drag)", "return ratio * (g_mag * up + drag)",
+     [WATER]),
+    ("drag-quadratic-x2", "water drag", "the quadratic drag doubled",
+     "src/icesph/water/forces.py", "drag_quadratic * wp.length(u)", "F(2.0) * drag_quadratic * wp.length(u)",
+     [WATER]),
+    ("hydrostatic-sign", "initial stress of a floating sheet", "the ice's weight above a particle pulls",
+     "src/icesph/water/equilibrium.py", "s_vv = -ice_density * gravity * (top - z)",
+     "s_vv = ice_density * gravity * (top - z)", [WATER, PAIRS]),
+    ("hydrostatic-plane-strain", "initial stress of a floating sheet", "sigma_zz = 2 nu sigma_vv in plane strain",
+     "src/icesph/water/equilibrium.py", "out[:, 2, 2] += poisson_ratio * s_vv",
+     "out[:, 2, 2] += 2.0 * poisson_ratio * s_vv", [WATER, PAIRS]),
 ]
 
 

@@ -38,6 +38,7 @@ BODIES = "tests/test_bodies.py"
 LOADS = "tests/test_body_loads.py"
 KERNEL = "tests/test_kernel_function.py"
 ESTIMATES = "tests/test_resistance_estimates.py"
+HULL = "tests/test_hull.py"
 BREAKING = "tests/test_icebreaker.py::test_breaking_measures_a_made_up_channel_and_pieces_exactly"
 WINDOW = "tests/test_icebreaker.py::test_window_starts_when_the_bow_is_in_and_block_errors_shrink_with_noise"
 
@@ -184,6 +185,23 @@ MUTATIONS = [
     ("hydrostatic-plane-strain", "initial stress of a floating sheet", "sigma_zz = 2 nu sigma_vv in plane strain",
      "src/icesph/water/equilibrium.py", "out[:, 2, 2] += poisson_ratio * s_vv",
      "out[:, 2, 2] += 2.0 * poisson_ratio * s_vv", [WATER, PAIRS]),
+    ("lc-exponent", "characteristic length", "l_c = (D / (rho_w g))^(1/3)",
+     "src/icesph/water/equilibrium.py", "return (rigidity / (water_density * gravity)) ** 0.25",
+     "return (rigidity / (water_density * gravity)) ** (1.0 / 3.0)", [BREAKING]),
+    ("cone-paper-x2", "Drucker-Prager cone", "the paper's eta with 3 sin(phi) instead of 6 sin(phi)",
+     "src/icesph/materials/drucker_prager.py", "return 6.0 * math.sin(a) / d, 6.0 * math.cos(a) / d",
+     "return 3.0 * math.sin(a) / d, 6.0 * math.cos(a) / d", [DP]),
+    ("strength-to-cohesion", "Drucker-Prager cone", "the cohesion from the tensile strength without the eta p term",
+     "src/icesph/materials/drucker_prager.py", "denom = math.sqrt(0.5 * float(np.sum(dev * dev))) + eta * p",
+     "denom = math.sqrt(0.5 * float(np.sum(dev * dev)))", [DP, WATER]),
+    ("contact-push-sign", "frictionless contact", "the ice slides along a body where the pair pulls, not pushes",
+     "src/icesph/sph/rates.py", "push = wp.dot(t * gradw, nj) >= F(0.0)", "push = wp.dot(t * gradw, nj) <= F(0.0)",
+     [BODIES]),
+    ("hull-flare", "hull angles (measured)", "psi from the normal's x component instead of its z component",
+     "src/icesph/bodies/hull.py", "math.acos(min(1.0, abs(n[2]) / np.linalg.norm(n)))",
+     "math.acos(min(1.0, abs(n[0]) / np.linalg.norm(n)))", [HULL]),
+    ("froude-force", "Froude scaling", "forces scaled by lambda^2",
+     "src/icesph/resistance/estimates.py", '"force": 3.0', '"force": 2.0', [ESTIMATES]),
 ]
 
 

@@ -307,7 +307,6 @@ def test_breaking_measures_a_made_up_channel_and_pieces_exactly(tmp_path):
     import h5py
 
     from icesph.materials import material_from_config
-    from icesph.water import characteristic_length
 
     cfg = load_case("icebreaker", ["setup.sheet_length=3.0", "setup.sheet_width=1.2", "numerics.spacing=0.02"])
     s, dx, H = cfg.setup, cfg.numerics.spacing, cfg.setup.thickness
@@ -342,8 +341,10 @@ def test_breaking_measures_a_made_up_channel_and_pieces_exactly(tmp_path):
         f["body"] = np.concatenate([np.full(len(x0), -1), np.zeros(len(hull), dtype=int)])
         f.attrs["time"] = time
     b = icebreaker.breaking(tmp_path, cfg)
-    lc = characteristic_length(cfg.material.youngs_modulus, cfg.material.poisson_ratio, H, cfg.water.density,
-                               abs(cfg.physics.gravity[2]))
+    # l_c = (D / (rho_w g))^(1/4), D = E H^3 / (12 (1 - nu^2)), written out here (not the solver's function)
+    m = cfg.material
+    lc = (m.youngs_modulus * H**3 / (12.0 * (1.0 - m.poisson_ratio**2))
+          / (cfg.water.density * abs(cfg.physics.gravity[2]))) ** 0.25
     assert b["stem_x"] == pytest.approx(stem, rel=1e-12)
     assert b["ice"] == len(x0)
     assert b["pieces"] == 3

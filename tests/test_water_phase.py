@@ -12,14 +12,14 @@ input a water table can have, refused in one line naming the key before any work
 import numpy as np
 import pytest
 
-from icesph.cases.registry import case_module
+from icesph.cases.registry import case_module, quick_overrides
 from icesph.config import load_case
 from icesph.errors import CaseError
 from icesph.run import Simulation, run_case
 
 
 def _quick(name, extra=()):
-    return load_case(name, list(case_module(name).QUICK) + list(extra))
+    return load_case(name, quick_overrides(name) + list(extra))
 
 
 @pytest.mark.slow
@@ -41,12 +41,27 @@ def test_a_floe_pushed_down_carries_the_water_s_added_mass(tmp_path):
     assert all(c.passed for c in checks), [(c.name, c.measured, c.reference) for c in checks]
 
 
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="issue 28 item 4, short: on water as particles the sheet deflects less than "
+                                       "on buoyancy (docs/validation/water.md, What falls short)")
+def test_a_sheet_on_water_at_rest_deflects_as_on_the_buoyancy_model(tmp_path):
+    # the floating beam under its line load, water as particles (quick: four particles through the sheet and
+    # the water), against the same sheet on the buoyancy model at the same spacing, where the water is still:
+    # the deflection at 0, l_c and 2 l_c within 2% of the buoyancy model's, the level's rise added back
+    cfg = _quick("floating-beam-water")
+    res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None)
+    checks = case_module("floating-beam-water").check(tmp_path / "run", res.series, cfg)
+    models = [c for c in checks if c.name.strip().startswith("buoyancy model")]
+    assert len(models) == 3 and np.max(res.series["water_leaks"]) == 0
+    assert all(c.passed for c in models), [(c.name, c.measured, c.reference) for c in models]
+
+
 @pytest.mark.parametrize("override, words", [
     (["water.sound_speed=5.0"], "water.sound_speed = 5.0: expected at least 10 times the largest flow speed"),
     (["water.spacing_ratio=3"], "water.spacing_ratio = 3"),
     (["water.depth=0.02"], "water.depth = 0.02: the ice reach"),
     (["water.tank_x=[-0.5, 0.5]"], "water.tank_x = [-0.5, 0.5]: the ice reach"),
-    (["water.damping_length=1.1", "water.damping_rate=5.0"], "water.damping_length = 1.1: the two zones would cover"),
+    (["water.damping_length=1.3", "water.damping_rate=5.0"], "water.damping_length = 1.3: the two zones would cover"),
     (["water.tank_y=[0.0, 1.0]"], "water.tank_y = [0.0, 1.0]: a 2D tank has walls along x only"),
     (["water.drag_linear=3.0"], "water.drag_linear = 3.0: unknown key"),
 ])

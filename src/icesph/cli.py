@@ -27,11 +27,11 @@ def _load(args):
         overrides.append(f"time.end_time={args.end_time!r}")
         given_as.append(f"--end-time {args.end_time!r}")
     if getattr(args, "quick", False):
-        from .cases.registry import CASES, case_module
+        from .cases.registry import CASES, quick_overrides
 
         if args.case not in CASES:
             raise CaseError(f"--quick needs a shipped case name, got {args.case!r}")
-        quick = list(case_module(args.case).QUICK)
+        quick = quick_overrides(args.case)
         overrides, given_as = quick + overrides, [f"--quick ({item})" for item in quick] + given_as
     return load_case(args.case, overrides, given_as)
 
@@ -131,11 +131,11 @@ def _cmd_sweep(args) -> int:
     if args.end_time is not None:
         overrides.append(f"time.end_time={args.end_time!r}")
     if args.quick:
-        from .cases.registry import CASES, case_module
+        from .cases.registry import CASES, quick_overrides
 
         if args.case not in CASES:
             raise CaseError(f"--quick needs a shipped case name, got {args.case!r}")
-        overrides = list(case_module(args.case).QUICK) + overrides
+        overrides = quick_overrides(args.case) + overrides
     counts = run_sweep(args.case, args.vary or [], args.out, overrides=overrides, shard=shard, device=args.device)
     print("sweep: " + ", ".join(f"{v} {k}" for k, v in counts.items()) + f"; tabulate with icesph sweep --collect {args.out}")
     return 1 if counts["unstable"] else 0

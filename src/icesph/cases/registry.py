@@ -7,7 +7,7 @@
   needs, never the solver: validating a case file (:mod:`icesph.config`) imports this and nothing of Warp;
 * ``case.py`` (:func:`case_module`): ``build(config, builder) -> CaseBuild``, which lays out particles,
   bodies, loads and probes; ``QUICK``, ``--set`` style overrides for the quick variant that runs in the test
-  suite; ``check(run_dir, series, config) -> list[CheckResult]``, the physical metrics against their
+  suite (``QUICKS``, case name -> overrides, for a further case file whose quick variant differs); ``check(run_dir, series, config) -> list[CheckResult]``, the physical metrics against their
   references; optionally ``details(run_dir, series, config)`` (figures beside the check) and
   ``postprocess(run_dir, series, config) -> list[Path]`` (the case's own plots);
 * optionally ``study.py`` (:func:`study_module`): the studies that reproduce the case's result tables,
@@ -19,7 +19,8 @@ from __future__ import annotations
 import importlib
 from pathlib import Path
 
-__all__ = ["CASES", "case_module", "case_names", "case_path", "setup_kinds", "setup_model", "study_module"]
+__all__ = ["CASES", "case_module", "case_names", "case_path", "quick_overrides", "setup_kinds", "setup_model",
+           "study_module"]
 
 #: case name -> sub-package name
 CASES = {
@@ -67,6 +68,13 @@ def case_module(name: str):
     """The build and check of a shipped case, or of the case whose ``[setup] kind`` is ``name``: its
     package's ``case`` module."""
     return importlib.import_module(f"icesph.cases.{_split(name)[0]}.case")
+
+
+def quick_overrides(name: str) -> list[str]:
+    """The ``--set`` overrides of a shipped case's quick variant: ``QUICKS[name]`` of its package's case module
+    where a further case file of the package has a quick variant of its own, else the package's ``QUICK``."""
+    module = case_module(name)
+    return list(getattr(module, "QUICKS", {}).get(name, module.QUICK))
 
 
 def study_module(name: str):

@@ -11,7 +11,7 @@ from dataclasses import replace
 
 from ..integration.cuda_build import Specialisation
 from ..types import scalar_type
-from .registry import case_module, case_names
+from .registry import case_names, quick_overrides
 
 __all__ = ["VARIANTS", "case_specialisations"]
 
@@ -34,9 +34,8 @@ def case_specialisations(dims=(2, 3), precisions=("float32", "float64")) -> list
 
     specs = []
     for name in case_names():
-        module = case_module(name)
         for extra in [[]] + VARIANTS.get(name, []):
-            cfg = load_case(name, list(getattr(module, "QUICK", [])) + extra)
+            cfg = load_case(name, quick_overrides(name) + extra)
             model, options = Simulation.model_of(cfg)
             features = run_features(model, options)
             label = name + "".join(f" {e}" for e in extra)

@@ -21,6 +21,7 @@ a quarter of the freeboard, so the sheet's top stays dry and the foundation stay
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -33,11 +34,16 @@ from ..common import CaseBuild, CheckResult, Probe
 from ..level_ice import floating_case
 
 __all__ = ["build", "check", "QUICK", "AT_REST", "AT_REST_DISPLACEMENT", "AT_REST_VELOCITY", "reference_deflection",
-           "timoshenko_deflection", "winkler_parameters", "DEFLECTION_TOLERANCE", "SETTLED"]
+           "timoshenko_deflection", "winkler_parameters", "level_rise", "buoyancy_twin", "DEFLECTION_TOLERANCE",
+           "MODELS_TOLERANCE", "SETTLED", "QUICKS"]
 
 #: the quick variant: the shipped resolution (at h/6 the centre deflects 7.5% too far, at h/8 4.8%), settled
 #: to 0.2% of its final deflection by t = 0.5 s
 QUICK = ["time.end_time=0.5", "time.snapshot_interval=0.25"]
+
+#: the quick variant of the sheet on water as particles (``floating-beam-water``): four particles through the
+#: sheet and the water, its whole settling
+QUICKS = {"floating-beam-water": ["numerics.spacing=0.01", "time.snapshot_interval=1.5"]}
 
 #: the free-floating sheet: no load, no drag; it must stay at rest (tests/test_water.py)
 AT_REST = ["setup.line_load=0", "water.drag_linear=0", "numerics.spacing=0.0066667", "time.end_time=0.8",
@@ -119,11 +125,46 @@ def timoshenko_deflection(cfg, x) -> np.ndarray:
                                          shear)
 
 
+def level_rise(cfg) -> float:
+    """The rise of the water level [m] under the line load, water as particles: the load displaces
+    P / (rho_w g) of water per metre of sheet, which lifts the level of the whole tank, the sheet with it, by
+    that over the tank's width (2D). The check adds it back to the sheet's displacement, so that the
+    deflection is the buoyancy model's: the sinking below the water level."""
+    w = cfg.water
+    _, g = up_axis(cfg.physics.gravity)
+    return cfg.setup.line_load / (w.density * g * (w.tank_x[1] - w.tank_x[0]))
+
+
+def buoyancy_twin(cfg):
+    """The case file of the same sheet, load and spacing on the buoyancy model (the shipped ``floating-beam``,
+    its water drag and its run length), the reference of the water as particles (:func:`check`)."""
+    from ...config import load_case
+
+    s, n, m = cfg.setup, cfg.numerics, cfg.material
+    keys = {"setup.length": s.length, "setup.thickness": s.thickness, "setup.line_load": s.line_load,
+            "setup.load_width": s.load_width, "numerics.spacing": n.spacing, "numerics.h_over_dx": n.h_over_dx,
+            "material.density": m.density, "material.youngs_modulus": m.youngs_modulus,
+            "material.poisson_ratio": m.poisson_ratio, "water.density": cfg.water.density,
+            "water.level": cfg.water.level}
+    return load_case("floating-beam", [f"{k}={v!r}" for k, v in keys.items()] + ["time.snapshot_interval=0.8"])
+
+
 #: the check's tolerance on the deflection at each of x = 0, l_c, 2 l_c, relative to the Timoshenko beam's
 #: deflection at that point [-] (the 5% the floating beam was first asked to meet)
 DEFLECTION_TOLERANCE = 0.05
+#: water as particles against the buoyancy model at the same spacing (issue 28, item 4: where the water is
+#: still the two water models agree): the deflection at each of x = 0, l_c, 2 l_c within this fraction of the
+#: buoyancy model's deflection at that point [-]
+MODELS_TOLERANCE = 0.02
 #: settled: over the last 10% of the run the centre moves by at most this fraction of its final deflection [-]
 SETTLED = 5.0e-3
+
+
+def _deflections(series, k0, lc, lift=0.0) -> dict[float, float]:
+    """The deflection [m] (downward positive) at x = 0, l_c, 2 l_c at the run's end since sample k0, plus
+    ``lift``."""
+    return {xk: -(float(np.asarray(series[name])[-1]) - float(np.asarray(series[name])[k0])) + lift
+            for name, xk in (("uy_0", 0.0), ("uy_lc", lc), ("uy_2lc", 2.0 * lc))}
 
 
 def check(run_dir, series, cfg) -> list[CheckResult]:
@@ -131,7 +172,12 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
     foundation, each within 5% of its own value (the thin-beam closed form leaves out the shear deformation,
     which adds 1.3% under the load and takes 1.2% off at 2 l_c for the shipped sheet; Hetenyi's figure is
     shown beside it), and the run settled: the centre still within 0.5% of its final deflection over the last
-    10% of the run."""
+    10% of the run.
+
+    Water as particles: the deflection is taken from the state the load found (the sheet first settles on the
+    water) and the rise of the whole water level (:func:`level_rise`) is added back; besides the closed form,
+    each point within 2% of the buoyancy model's at the same spacing (:func:`buoyancy_twin`, run into
+    ``run_dir/buoyancy-model`` unless it is there)."""
     lc = winkler_parameters(cfg)["characteristic_length"]
     out = []
     if cfg.setup.line_load == 0:
@@ -139,31 +185,27 @@ def check(run_dir, series, cfg) -> list[CheckResult]:
         out.append(CheckResult("max |u_y| of the free sheet [m]", worst, 0.0, f"<= {AT_REST_DISPLACEMENT:g}",
                                worst <= AT_REST_DISPLACEMENT))
         return out
-    # water as particles in a closed tank: the load also lifts the whole water level a little (the displaced water
-    # has nowhere else to go), which moves the floating sheet up as a whole; the deflection is then measured from
-    # the sheet's end (at 6 l_c, where the infinite beam has next to none), for the model and the reference alike
-    relative = cfg.water.model == "particles"
-    end_x = 0.5 * _geometry(cfg)[0] - 0.5 * cfg.numerics.spacing
-    # from the state the load found (water as particles: the sheet settled on it first)
+    particles = cfg.water.model == "particles"
     t = np.asarray(series["time"], dtype=float)
     k0 = int(np.searchsorted(t, cfg.setup.load_start, side="right")) - 1
+    measured = _deflections(series, k0, lc, level_rise(cfg) if particles else 0.0)
+    twin = None
+    if particles:
+        from ..studies import completed_run
 
-    def deflection(name):
-        u = np.asarray(series[name], dtype=float)
-        return -(u[-1] - u[k0])
-
-    base = deflection("uy_end") if relative else 0.0
-    ref_base = float(timoshenko_deflection(cfg, end_x)) if relative else 0.0
-    label = "deflection from the end" if relative else "deflection"
-    for name, xk in (("uy_0", 0.0), ("uy_lc", lc), ("uy_2lc", 2.0 * lc)):
-        measured = deflection(name) - base
-        ref = float(timoshenko_deflection(cfg, xk)) - ref_base
-        err = abs(measured - ref) / ref
-        out.append(CheckResult(f"{label} at x = {xk / lc:.0f} l_c [m]", measured, ref,
-                               f"within {DEFLECTION_TOLERANCE:.0%} (Timoshenko)", err <= DEFLECTION_TOLERANCE))
-        hetenyi = float(reference_deflection(cfg, xk)) - (float(reference_deflection(cfg, end_x)) if relative else 0.0)
-        out.append(CheckResult(f"  thin-beam (Hetenyi) at {xk / lc:.0f} l_c [m]", measured, hetenyi, "context",
-                               True, info=True))
+        twin_cfg = buoyancy_twin(cfg)
+        res = completed_run(twin_cfg, Path(run_dir) / "buoyancy-model", plots=False)
+        twin = _deflections(res.series, 0, lc)
+    for xk, w in measured.items():
+        ref = float(timoshenko_deflection(cfg, xk))
+        out.append(CheckResult(f"deflection at x = {xk / lc:.0f} l_c [m]", w, ref,
+                               f"within {DEFLECTION_TOLERANCE:.0%} (Timoshenko)",
+                               abs(w - ref) / ref <= DEFLECTION_TOLERANCE))
+        out.append(CheckResult(f"  thin-beam (Hetenyi) at {xk / lc:.0f} l_c [m]", w,
+                               float(reference_deflection(cfg, xk)), "context", True, info=True))
+        if twin is not None:
+            out.append(CheckResult(f"  buoyancy model, this spacing, at {xk / lc:.0f} l_c [m]", w, twin[xk],
+                                   f"within {MODELS_TOLERANCE:.0%}", abs(w - twin[xk]) / twin[xk] <= MODELS_TOLERANCE))
     u0 = np.asarray(series["uy_0"], dtype=float)[k0:] - float(series["uy_0"][k0])
     tail = u0[int(0.9 * len(u0)):]
     drift = float(np.ptp(tail) / abs(u0[-1])) if len(tail) and u0[-1] != 0 else float("nan")

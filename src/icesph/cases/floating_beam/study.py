@@ -8,6 +8,10 @@ at each spacing against the Winkler closed forms, Hetenyi's thin beam and the Ti
 top stays dry without the dry-top model), with the Gray artificial stress and with the hourglass control:
 which part of the water model or of the solver makes the response depart from the linear closed form
 (``winkler_load``).
+
+``water`` (of ``floating-beam-water``): the sheet on water as particles against the same sheet on the buoyancy
+model at the same spacing, at the quick spacing under three loads (1, 2 and 3 mm under the load) and at the
+shipped spacing (``floating_beam_water``).
 """
 
 from __future__ import annotations
@@ -87,12 +91,47 @@ def load(results: Path, runs: Path, device: str = "cpu") -> Path:
          "error at 0, Timoshenko", "error at 2 l_c, Hetenyi", "error at 2 l_c, Timoshenko"], rows, csv=True)
 
 
+#: (spacing [m], line load [N/m]) of the water study
+WATER_VARIANTS = [(0.01, 4.34), (0.01, 8.68), (0.01, 13.02), (0.005, 4.34)]
+
+
+def water(results: Path, runs: Path, device: str = "cpu") -> Path:
+    """The floating beam on water as particles (``floating-beam-water``) against the buoyancy model at the same
+    spacing, at each of :data:`WATER_VARIANTS`: the deflection at 0, l_c and 2 l_c of each model and the
+    water's departure from the buoyancy model's."""
+    rows = []
+    for dx, load_ in WATER_VARIANTS:
+        cfg = load_case("floating-beam-water", [f"numerics.spacing={dx}", f"setup.line_load={load_}"])
+        res = completed_run(cfg, runs / f"dx{dx:g}_P{load_:g}", device=device)
+        checks = {c.name.strip(): c for c in fb.check(res.out_dir, res.series, cfg)}
+        row = [dx, round(cfg.setup.thickness / dx), load_]
+        for k in range(3):
+            c = checks[f"buoyancy model, this spacing, at {k} l_c [m]"]
+            row += [c.measured, c.reference, c.measured / c.reference - 1.0]
+        row += [checks["centre's motion over the last 10% [-]"].measured, int(max(res.series["water_leaks"])),
+                res.summary["particles"], res.summary["wall_seconds"]]
+        rows.append(row)
+    return write_table(
+        results / "floating_beam_water.md",
+        f"Floating beam on {cfg.water.depth:g} m of water as particles (case floating-beam-water, a "
+        f"{cfg.water.tank_x[1] - cfg.water.tank_x[0]:g} m tank, open water beyond the sheet's ends, settled over "
+        f"{cfg.time.end_time:g} s with the load from {cfg.setup.load_start:g} s) against the same sheet on the "
+        "buoyancy model at the same spacing (case floating-beam). The water's deflection is the sheet's sinking "
+        "since the load came on plus the rise of the whole water level, P / (rho_w g W). The issue's bar: within "
+        "2% at each point. 'centre's motion': over the last 10% of the run, a fraction of its deflection.",
+        ["dx [m]", "particles through h", "line load [N/m]", "w(0), water [m]", "w(0), buoyancy [m]", "at 0",
+         "w(l_c), water [m]", "w(l_c), buoyancy [m]", "at l_c", "w(2 l_c), water [m]", "w(2 l_c), buoyancy [m]",
+         "at 2 l_c", "centre's motion", "leaks", "particles", "wall [s]"], rows)
+
+
 STUDIES = [
     Study("convergence", "the deflection at several spacings against the Winkler closed forms",
           lambda p: p.add_argument("--spacings", nargs="+", type=float, default=[0.0066667, 0.005, 0.0033333]),
           lambda a: convergence(a.spacings, a.results, a.runs, a.device), "runs/winkler-convergence"),
     Study("load", "the beam at two loads, with a thick freeboard, artificial stress and the hourglass control",
           lambda p: None, lambda a: load(a.results, a.runs, a.device), "runs/winkler-load"),
+    Study("water", "floating-beam-water: the sheet on water as particles against the buoyancy model",
+          lambda p: None, lambda a: water(a.results, a.runs, a.device), "runs/floating-beam-water-study"),
 ]
 
 

@@ -217,6 +217,12 @@ MUTATIONS = [
     ("diffusion-hydrostatic-sign", "density diffusion (delta-SPH)", "the hydrostatic part added, not taken out",
      "src/icesph/sph/fluid.py", "dynamic = (rhoj - rhoi) + p.w_rho0", "dynamic = (rhoj - rhoi) - p.w_rho0",
      [WATER_PAIRS]),
+    ("diffusion-renormalised-sign", "density diffusion, renormalised (Antuono)", "the gradients' linear part added, not "
+     "taken out", "src/icesph/sph/fluid.py", "dynamic = (rhoj - rhoi) + F(0.5) * wp.dot(",
+     "dynamic = (rhoj - rhoi) - F(0.5) * wp.dot(", [WATER_PAIRS]),
+    ("diffusion-renormalised-unrenormalised", "density diffusion, renormalised (Antuono)",
+     "the gradient not renormalised (A taken as the identity)", "src/icesph/sph/fluid.py",
+     "grad = wp.inverse(amat) * total", "grad = total", [WATER_PAIRS]),
     ("wall-pressure-x2", "wall pressure (Adami)", "a wall's pressure doubled in every pair",
      "src/icesph/boundaries/wall_pressure.py", "return p_f + rho_f * wp.dot(g_rel, x_wf)",
      "return F(2.0) * (p_f + rho_f * wp.dot(g_rel, x_wf))", [WATER_PAIRS, WATER_PHASE]),

@@ -44,6 +44,7 @@ def test_the_enumeration_covers_every_feature_in_both_dimensions_and_precisions(
             assert any(s.options.artificial_stress_epsilon > 0 for s in mine), "artificial stress"
             assert any(s.options.hourglass > 0 for s in mine), "hourglass control"
             assert any(s.options.water is not None for s in mine), "water"
+            assert any(s.features.water_diffusion == "renormalised" for s in mine), "renormalised diffusion"
             assert any(s.options.kernel_correction for s in mine), "kernel correction"
             assert any(hasattr(s.material, "cohesion") for s in mine), "Drucker-Prager"
             assert any(not hasattr(s.material, "cohesion") for s in mine), "linear elastic"

@@ -4,6 +4,10 @@
   the others relaxes at 2 delta h c0 sum_j V_j (rho_j - rho_i) (-W'_ij / r_ij);
 * its hydrostatic part: water at rest at the hydrostatic density has no density rate inside (with the part
   left in, the plain Molteni-Colagrossi term, it would have one, which the test computes too);
+* the renormalised form (Antuono et al. 2010): the rate of a block's particles, inside, at its edge and at its
+  corner (where the kernel is cut off, as the ice cuts it), against the sums with the renormalised gradients
+  written out here; for a density linear in space it vanishes everywhere, where Fourtakas' form does not at
+  the edge;
 * the pressure force of a water particle: -sum_j V_i V_j (P_i + P_j) grad W / m_i + g, walls included, a wall
   particle w taking the pressure of Adami, Hu & Adams (2012) in each pair, p_i + rho_i g.(x_w - x_i);
 * ice and water exchange momentum equally and oppositely: without walls and gravity the total force on a block
@@ -42,8 +46,9 @@ def _dwdr(r, h, dim):
     return a / h * np.where(q < 2, -5.0 * q * (1 - q / 2) ** 3, 0.0)
 
 
-def _fluid(alpha=0.0, delta=DELTA):
-    return WeaklyCompressibleFluid(density=RHO0, sound_speed=C0, viscosity_alpha=alpha, diffusion=delta)
+def _fluid(alpha=0.0, delta=DELTA, form="fourtakas"):
+    return WeaklyCompressibleFluid(density=RHO0, sound_speed=C0, viscosity_alpha=alpha, diffusion=delta,
+                                   diffusion_form=form)
 
 
 def _solver(builder, gravity, dt, device="cpu"):
@@ -100,6 +105,72 @@ def test_the_diffusion_leaves_water_at_rest_at_its_hydrostatic_density(device):
     # away from the block's free sides and bottom (whose pressure sets them moving within the step)
     centre = (np.abs(x[:, 0] - 0.105) < 2 * h) & (x[:, 1] > 2 * h)
     assert np.abs(rate[centre]).max() < 1e-3 * abs(plain)
+
+
+def _renormalised_rates(x, rho, vol, h):
+    """2 delta h c0 sum_j V_j psi_ji (-W'_ij / r_ij) at every particle of the block x (water only), psi_ji =
+    rho_j - rho_i - (G_i + G_j).x_ji / 2, G the renormalised density gradient (det A < 0.01: the plain sum)."""
+    n = len(x)
+    grads = np.zeros((n, 3))
+    for i in range(n):
+        d = x - x[i]  # x_ji
+        r = np.linalg.norm(d, axis=1)
+        near = (r > 0) & (r < 2 * h)
+        gw = (_dwdr(r[near], h, 2) / r[near])[:, None] * -d[near]  # grad_i W_ij
+        a = np.einsum("k,ka,kb->ab", vol[near], gw, d[near])
+        a[2, 2] = 1.0
+        total = np.sum((vol[near] * (rho[near] - rho[i]))[:, None] * gw, axis=0)
+        grads[i] = np.linalg.solve(a, total) if np.linalg.det(a) > 0.01 else total
+    rates = np.zeros(n)
+    for i in range(n):
+        d = x - x[i]
+        r = np.linalg.norm(d, axis=1)
+        near = (r > 0) & (r < 2 * h)
+        psi = rho[near] - rho[i] - 0.5 * np.sum((grads[i] + grads[near]) * d[near], axis=1)
+        rates[i] = 2 * DELTA * h * C0 * np.sum(vol[near] * psi * (-_dwdr(r[near], h, 2)) / r[near])
+    return rates
+
+
+def _diffusion_rates(device, rho_of, form):
+    x = lattice_box([0, 0, 0], [0.2, 0.2, 0], DX, 2)
+    rho = rho_of(x)
+    b = _builder()
+    b.add_water(x, rho, material=_fluid(form=form), spacing=DX, h_over_dx=HW, kernel="wendland-c2")
+    dt = 1.0e-9  # the pressure's velocity after half a step changes the density a thousandth as fast
+    model, solver, s, o = _solver(b, (0.0, 0.0, 0.0), dt, device)
+    solver.step(s, o)
+    return x, rho, (o.particle_rho.numpy() - s.particle_rho.numpy()) / dt
+
+
+def test_the_renormalised_diffusion_by_hand_inside_at_the_edge_and_at_the_corner(device):
+    # a density with linear, cubic and quartic parts: the renormalised form is exact to second order (linear
+    # and quadratic parts drop out of psi); the cubic part diffuses where the kernel is cut off, the quartic
+    # one everywhere
+    def rho_of(x):
+        return RHO0 + 20.0 * x[:, 0] - 10.0 * x[:, 1] + 2.0e4 * (x[:, 0] - 0.1) ** 3 + 2.0e5 * (x[:, 0] - 0.1) ** 4
+
+    x, rho, rate = _diffusion_rates(device, rho_of, "renormalised")
+    expected = _renormalised_rates(x, rho, np.full(len(x), DX * DX), HW * DX)
+    picks = {"inside": [0.105, 0.105], "edge": [0.005, 0.105], "corner": [0.005, 0.005]}
+    for where, at in picks.items():
+        i = int(np.argmin(np.linalg.norm(x[:, :2] - at, axis=1)))
+        assert rate[i] == pytest.approx(expected[i], rel=2e-3, abs=1e-3), where
+    inside = int(np.argmin(np.linalg.norm(x[:, :2] - picks["inside"], axis=1)))
+    edge = int(np.argmin(np.linalg.norm(x[:, :2] - picks["edge"], axis=1)))
+    assert min(abs(expected[inside]), abs(expected[edge])) > 1.0  # the term acts: the bounds above have teeth
+
+
+def test_the_renormalised_diffusion_leaves_a_linear_density_alone_where_the_kernel_is_cut_off(device):
+    # a density linear in space (a wave's under a sheet, locally): no rate anywhere with the renormalised form;
+    # Fourtakas' form (no gravity here, so its hydrostatic part is nil) moves mass at the block's edge
+    def rho_of(x):
+        return RHO0 + 50.0 * x[:, 0] + 30.0 * x[:, 1]
+
+    x, _, renormalised = _diffusion_rates(device, rho_of, "renormalised")
+    _, _, fourtakas = _diffusion_rates(device, rho_of, "fourtakas")
+    edge = x[:, 0] < 2 * HW * DX
+    assert np.abs(fourtakas[edge]).max() > 1.0
+    assert np.abs(renormalised).max() < 1e-2 * np.abs(fourtakas[edge]).max()
 
 
 def _water_on_a_floor(device, gravity=9.81):

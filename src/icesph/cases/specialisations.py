@@ -2,7 +2,7 @@
 (:mod:`icesph.integration.cuda_build`) and the benchmarks: each case file, with the options its solver would
 run with, in 2D and 3D and in both precisions, plus the settings that the shipped cases expose but leave off
 by default (:data:`VARIANTS`: Coulomb friction on the sloping structure, the paper's artificial stress, the
-neighbour search that walks the cells). The 3D variants matter: the rates, constitutive, dummy and neighbour
+neighbour search that walks the cells, the renormalised density diffusion). The 3D variants matter: the rates, constitutive, dummy and neighbour
 kernels specialise on the dimension."""
 
 from __future__ import annotations
@@ -22,6 +22,8 @@ VARIANTS = {
                             ["numerics.artificial_stress_epsilon=0.3", "numerics.neighbor_search=cells"]],
     # the cell walk instead of the stored list (icesph.neighbors.access), with water, friction and a hull
     "icebreaker": [["numerics.neighbor_search=cells"]],
+    # Antuono's renormalised density diffusion, one more pass over the water
+    "flexural-wave": [['water.diffusion_form="renormalised"']],
 }
 
 

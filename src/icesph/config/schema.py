@@ -312,7 +312,11 @@ class WaterParticlesConfig(Strict):
     h_over_dx: float = Field(2.0, ge=0.8, le=3.0, description="the water's smoothing length over its spacing [-]: at "
                              "2 (DualSPHysics' 3D default) water at rest stays at rest; the B-spline at 1.3 or 1.6 and "
                              "the Wendland kernel at 1.3 let its square lattice slip along its diagonals")
-    diffusion: float = Field(0.1, ge=0, le=1.0, description="density diffusion delta [-] (Fourtakas et al. 2019)")
+    diffusion: float = Field(0.1, ge=0, le=1.0, description="density diffusion delta [-]")
+    diffusion_form: Literal["fourtakas", "renormalised"] = Field(
+        "fourtakas", description="the density diffusion's form: Fourtakas et al. 2019 (DualSPHysics' default) or "
+        "Antuono et al. 2010's renormalised one, exact for a density linear in space where the ice or a wall cuts "
+        "the water's kernel off (one more pass over the water)")
     viscosity_alpha: float = Field(0.1, ge=0, le=10.0, description="the water's artificial viscosity alpha [-] "
                                    "(PySPH's WCSPH default)")
     cfl: float = Field(0.25, gt=0, le=1.0, description="Courant number on the water's sound speed [-]")

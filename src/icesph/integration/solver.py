@@ -43,7 +43,7 @@ from ..boundaries.dummy import dummy_stress_kernel
 from ..materials.kernels import constitutive_kernel
 from ..memory import free_bytes, reachable_arrays
 from ..neighbors import NeighborList
-from ..sph.fluid import fluid_momentum_kernel, fluid_rates_kernel
+from ..sph.fluid import fluid_density_gradient_kernel, fluid_momentum_kernel, fluid_rates_kernel
 from ..sph.kernel_function import kernel_normalisation, kernel_value, wendland_normalisation
 from ..sph.momentum import momentum_kernel
 from ..sph.params import Features, sph_params_type
@@ -186,6 +186,7 @@ def run_features(model: Model, options: SolverOptions) -> Features:
         friction=any(b.friction_coefficient > 0.0 for b in model.bodies), buoyancy=options.water is not None,
         water=model.water is not None, multires=_water_radius(model) is not None, loads=model.has_loads,
         search=options.neighbor_search, water_kernel=model.water.kernel if model.water is not None else "cubic-spline",
+        water_diffusion=model.water.material.diffusion_form if model.water is not None else "fourtakas",
     )
 
 
@@ -208,6 +209,8 @@ def step_kernels(features: Features, material) -> dict:
         kernels["constitutive"] = constitutive_kernel(f, material.device(f.F))
     if f.water:
         kernels["fluid_rates"] = fluid_rates_kernel(f)
+        if f.water_diffusion == "renormalised":
+            kernels["fluid_density_gradient"] = fluid_density_gradient_kernel(f)
         kernels["fluid_momentum"] = fluid_momentum_kernel(f)
     return kernels
 
@@ -334,6 +337,8 @@ class Solver:
         plan.add(k["body_motion"], len(m.bodies), [s_in.step, params.dt], [bd])
         plan.add(k["midstep"], m.particle_count, [pr, bd, fin, params], [w], offset=0)
         plan.add(k["rates"], m.body_end, [pr, bd, fin, nb.access, params], [fout, w], offset=0)
+        if "fluid_density_gradient" in k:
+            plan.add(k["fluid_density_gradient"], m.water_count, [pr, fin, nb.access, params], [w], offset=m.body_end)
         if self.features.water:
             plan.add(k["fluid_rates"], m.water_count, [pr, bd, fin, nb.access, params], [fout, w], offset=m.body_end)
         if "constitutive" in k:

@@ -15,19 +15,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["WeaklyCompressibleFluid"]
+__all__ = ["WeaklyCompressibleFluid", "DIFFUSION_FORMS"]
+
+#: the density diffusion's forms (:mod:`icesph.sph.fluid`)
+DIFFUSION_FORMS = ("fourtakas", "renormalised")
 
 
 @dataclass(frozen=True, kw_only=True)
 class WeaklyCompressibleFluid:
     """density: rho0 [kg/m^3]; sound_speed: c0 [m/s]; viscosity_alpha: Monaghan's artificial viscosity alpha
     [-] (the kinematic viscosity it acts as is about alpha h c0 / 8 in 2D, / 10 in 3D); diffusion: the density
-    diffusion's delta [-] (Fourtakas et al. 2019; DualSPHysics' default 0.1)."""
+    diffusion's delta [-] (DualSPHysics' default 0.1); diffusion_form: "fourtakas" (Fourtakas et al. 2019,
+    DualSPHysics' default) or "renormalised" (Antuono et al. 2010: exact for a density linear in space where
+    the ice or a wall cuts the water's kernel off; :mod:`icesph.sph.fluid`)."""
 
     density: float = 1000.0
     sound_speed: float
     viscosity_alpha: float = 0.1
     diffusion: float = 0.1
+    diffusion_form: str = "fourtakas"
 
     def __post_init__(self):
         for key in ("density", "sound_speed"):
@@ -38,6 +44,9 @@ class WeaklyCompressibleFluid:
             value = getattr(self, key)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"water.{key} must be a finite number >= 0, got {value!r}")
+        if self.diffusion_form not in DIFFUSION_FORMS:
+            raise ValueError(f"water.diffusion_form must be one of {', '.join(DIFFUSION_FORMS)}, "
+                             f"got {self.diffusion_form!r}")
 
     @property
     def p_wave_speed(self) -> float:

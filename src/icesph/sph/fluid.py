@@ -17,7 +17,20 @@ phases' where a pair mixes two spacings, so the pair term is the same seen from 
   :math:`\rho_0 g\cdot x/c_0^2`, is left out, so the diffusion does not pull a water column at rest away
   from its hydrostatic state (what the plain Molteni & Colagrossi term does). Every neighbour counts in
   the velocity divergence, the walls' and the ice's with their own velocities (the ice's at the half
-  step, a body's its body's) and volumes; only water pairs diffuse;
+  step, a body's its body's) and volumes; only water pairs diffuse. Where the ice or a wall cuts a water
+  particle's kernel off, the sum of the Fourtakas term over the water alone no longer vanishes for a
+  density that varies linearly (a wave's, under a sheet), and it then moves mass across the interface's
+  layer of water. ``water.diffusion_form = "renormalised"`` takes Antuono et al. (2010)'s form instead,
+
+  .. math:: \tilde\rho_{ji} = \rho_j - \rho_i - \tfrac12\,(\langle\nabla\rho\rangle_i
+            + \langle\nabla\rho\rangle_j)\cdot x_{ji}, \qquad
+            \langle\nabla\rho\rangle_i = A_i^{-1} \sum_{j \in \text{water}} V_j (\rho_j - \rho_i)\nabla_i W_{ij},
+            \quad A_i = \sum_{j \in \text{water}} V_j\, \nabla_i W_{ij} \otimes x_{ji},
+
+  the renormalised gradient over the water alone (:func:`fluid_density_gradient_kernel`, a pass before the
+  rates): exact for any density linear in space, the hydrostatic one included, however the kernel is cut
+  off, so the term vanishes there (a particle whose water neighbours do not span the space, det A below
+  0.01, as the ice's kernel correction, takes the uncorrected sum);
 * momentum, for every pair with a water particle in it (:func:`water_pair_func`):
 
   .. math:: m_i \dot v_i \mathrel{+}= -\left(V_i V_j (P_i + P_j) + m_i m_j \Pi_{ij}\right)\nabla_i W_{ij},
@@ -44,12 +57,13 @@ import warp as wp
 from ..boundaries.wall_pressure import wall_pressure_func
 from ..neighbors.access import neighbor_access, neighbor_struct
 from ..state import bodies_struct, fields_struct, particles_struct
-from ..types import DeviceFunctions, vec_type
+from ..types import DeviceFunctions, mat_type, vec_type
 from .kernel_function import cubic_spline, wendland_c2
 from .params import Features, sph_params_type
 from .work import work_struct
 
-__all__ = ["water_kernel", "water_pair_func", "fluid_rates_kernel", "fluid_momentum_kernel"]
+__all__ = ["water_kernel", "water_pair_func", "fluid_density_gradient_kernel", "fluid_rates_kernel",
+           "fluid_momentum_kernel"]
 
 
 def water_kernel(F, name: str):
@@ -103,6 +117,67 @@ def water_pair_func(F, kernel: str = "cubic-spline"):
     return DeviceFunctions(parts=parts, force=force, pressure_force=pressure_force)
 
 
+#: below this determinant of A_i (1 where the kernel is whole) the renormalised gradient falls back to the sum
+RENORMALISE_MIN_DET = 0.01
+
+
+@functools.cache
+def fluid_density_gradient_kernel(f: Features):
+    """The renormalised gradient of the water's density (module text), over the water particles, on the
+    mid-step positions and the step's densities that :func:`fluid_rates_kernel` then reads:
+    ``w.density_gradient``."""
+    F = f.F
+    V = vec_type(F)
+    M = mat_type(F)
+    P = sph_params_type(F)
+    PR, FL, WK = particles_struct(F), fields_struct(F), work_struct(F)
+    kern = water_kernel(F, f.water_kernel)
+    NB = neighbor_struct(F)
+    nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
+    dim = f.dim
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def fluid_density_gradient(
+        tid_offset: int,
+        pr: PR,
+        s: FL,
+        nbr: NB,
+        p: P,
+        # outputs
+        w: WK,
+    ):
+        i = wp.tid() + tid_offset
+        xmi = w.x_mid[i]
+        rhoi = s.rho[i]
+        amat = M()
+        total = V()
+        nb_ci = nb_home(nbr, i)
+        nb_xri = nb_ref(nbr, i)
+        for nb_g in range(nbr.groups):
+            nb_span_g = nb_span(nbr, i, nb_ci, nb_g)
+            for k in range(nb_span_g[0], nb_span_g[1]):
+                j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)
+                if j < pr.body_end:
+                    continue
+                xij = xmi - w.x_mid[j]
+                r2 = wp.dot(xij, xij)
+                if r2 >= p.w_support_sq or r2 == F(0.0):
+                    continue
+                r = wp.sqrt(r2)
+                gradw = (kern.dwdr(r, p.w_inv_h, p.w_kernel_norm) / r) * xij
+                volj = pr.mass[j] / s.rho[j]
+                amat += volj * wp.outer(gradw, -xij)
+                total += (volj * (s.rho[j] - rhoi)) * gradw
+        if wp.static(dim == 2):
+            amat[2, 2] = F(1.0)
+        grad = total
+        if wp.determinant(amat) > F(RENORMALISE_MIN_DET):
+            grad = wp.inverse(amat) * total
+        w.density_gradient[i - pr.body_end] = grad
+
+    return fluid_density_gradient
+
+
 @functools.cache
 def fluid_rates_kernel(f: Features):
     """The water's first pass (module text), over the water particles: x^{n+1}, rho^{n+1} and p^{n+1}."""
@@ -113,6 +188,7 @@ def fluid_rates_kernel(f: Features):
     kern = water_kernel(F, f.water_kernel)
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
+    renormalised = f.water_diffusion == "renormalised"
 
     @wp.kernel(module="unique", enable_backward=False)
     def fluid_rates(
@@ -157,8 +233,14 @@ def fluid_rates_kernel(f: Features):
                 volj = pr.mass[j] / rhoj
                 div += volj * wp.dot(vi - vj, gradw)
                 if j >= pr.body_end:
-                    # the densities' dynamic parts: the hydrostatic difference rho0 g.x_ji / c0^2 left out
-                    dynamic = (rhoj - rhoi) + p.w_rho0 * wp.dot(p.gravity, xij) / p.w_c0_sq
+                    dynamic = F(0.0)
+                    if wp.static(renormalised):
+                        # what is left of the difference once the linear part, the renormalised gradients', is out
+                        dynamic = (rhoj - rhoi) + F(0.5) * wp.dot(w.density_gradient[i - pr.body_end]
+                                                                  + w.density_gradient[j - pr.body_end], xij)
+                    else:
+                        # the densities' dynamic parts: the hydrostatic difference rho0 g.x_ji / c0^2 left out
+                        dynamic = (rhoj - rhoi) + p.w_rho0 * wp.dot(p.gravity, xij) / p.w_c0_sq
                     diffusion += volj * dynamic * (-dwdr) / r
         rho_new = rhoi + p.dt * (rhoi * div + F(2.0) * p.w_delta * p.w_h * p.w_c0 * diffusion)
         out.rho[i] = rho_new

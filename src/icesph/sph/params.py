@@ -30,7 +30,8 @@ class Features:
     model of Eq. 11 (buoyancy, dry top, drag on the ice); water: water particles (a phase of its own);
     multires: water particles at another spacing than the ice's (pair cut-offs by the pair of phases);
     loads: the case has external loads on the ice; search: the neighbour search ("list" or "cells");
-    water_kernel: the kernel of every pair with a water particle in it (:data:`icesph.sph.kernel_function.KERNELS`).
+    water_kernel: the kernel of every pair with a water particle in it (:data:`icesph.sph.kernel_function.KERNELS`);
+    water_diffusion: the density diffusion's form (:data:`icesph.materials.fluid.DIFFUSION_FORMS`).
     """
 
     dim: int
@@ -46,6 +47,7 @@ class Features:
     loads: bool = False
     search: str = "list"
     water_kernel: str = "cubic-spline"
+    water_diffusion: str = "fourtakas"
 
 
 @functools.cache

@@ -36,7 +36,9 @@ def work_struct(F):
     output [N s] (indices from ``solid_count``); unstable: 0, or 1 + a particle that blew up (1,).
     Water particles only: pressure: the water's pressure [Pa] (water, indices from ``body_end``);
     water_impulse: the water's impulse on each of them since the last output [N s]
-    (body_end); water_speed: the largest water speed since the last output [m/s] (1,).
+    (body_end); water_speed: the largest water speed since the last output [m/s] (1,); density_gradient: the
+    renormalised gradient of the water's density [kg/m^4] (water, from ``body_end``; the renormalised
+    diffusion only).
     """
     V, M = vec_type(F), mat_type(F)
 
@@ -57,6 +59,7 @@ def work_struct(F):
         pressure: wp.array(dtype=F)
         water_impulse: wp.array(dtype=V)
         water_speed: wp.array(dtype=F)
+        density_gradient: wp.array(dtype=V)
 
     return Work
 
@@ -89,4 +92,6 @@ def allocate_work(model, features) -> dict:
         out["pressure"] = z(model.water_count, F)
         out["water_impulse"] = z(nb, V)
         out["water_speed"] = z(1, F)
+        if features.water_diffusion == "renormalised":
+            out["density_gradient"] = z(model.water_count, V)
     return out

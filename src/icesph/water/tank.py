@@ -48,7 +48,7 @@ def fluid_material(w):
     from ..materials import WeaklyCompressibleFluid
 
     return WeaklyCompressibleFluid(density=w.density, sound_speed=w.sound_speed, viscosity_alpha=w.viscosity_alpha,
-                                   diffusion=w.diffusion)
+                                   diffusion=w.diffusion, diffusion_form=w.diffusion_form)
 
 
 def fluid_options(w):

@@ -5,7 +5,8 @@ water twice as coarse as the ice, with a sound speed of 40 m/s, with a fifth of 
 the density diffusion and with the ice's kernel (B-spline, h = 1.3 dx) for the water; a
 sheet of 10 mm at two particles through it on the same water as the eighth (the water's share of the error
 without the sheet's bending and mass); the 1 m tank at four and eight with three times the amplitude (3 mm);
-the 0.5 m tank (bending restores as much as buoyancy there) at four and eight: the first mode's period
+the 0.5 m tank (bending restores as much as buoyancy there) at four and eight; the 1 m tank at four and
+eight with the renormalised density diffusion (Antuono et al. 2010): the first mode's period
 against the thin plate on water of finite depth, with the buoyancy model's period beside it
 (``flexural_wave_resolution``).
 """
@@ -27,7 +28,9 @@ RUNS = ((1.0, 0.02, 1, 5.0, ()), (1.0, 0.01, 1, 5.0, ()), (1.0, 0.005, 1, 5.0, (
         (1.0, 0.01, 1, 5.0, ("water.diffusion=0.0",)),
         (1.0, 0.01, 1, 5.0, ('water.kernel="cubic-spline"', "water.h_over_dx=1.3")),
         (1.0, 0.005, 1, 3.4, ("setup.thickness=0.01",)), (1.0, 0.01, 1, 5.0, ("setup.velocity_amplitude=0.012",)),
-        (1.0, 0.005, 1, 5.0, ("setup.velocity_amplitude=0.012",)), (0.5, 0.01, 1, 2.2, ()), (0.5, 0.005, 1, 2.2, ()))
+        (1.0, 0.005, 1, 5.0, ("setup.velocity_amplitude=0.012",)), (0.5, 0.01, 1, 2.2, ()), (0.5, 0.005, 1, 2.2, ()),
+        (1.0, 0.01, 1, 5.0, ('water.diffusion_form="renormalised"',)),
+        (1.0, 0.005, 1, 5.0, ('water.diffusion_form="renormalised"',)))
 
 
 def resolution(results: Path, runs: Path, device: str = "cpu") -> Path:

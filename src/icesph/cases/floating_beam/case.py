@@ -16,6 +16,11 @@ deflection under the load and takes 1.2% off at 2 :math:`l_c` (a stiffer sheet w
 steps): the check compares with the Timoshenko beam on the same foundation
 (:func:`icesph.water.timoshenko_winkler_deflection`), Hetenyi's thin beam beside it. P = 4.34 N/m gives a 1 mm deflection,
 a quarter of the freeboard, so the sheet's top stays dry and the foundation stays linear.
+
+``floating-beam-water`` (``case_water.toml``) floats the same sheet on water as particles in a tank wider
+than it, the load coming on once the sheet has settled on the water; :func:`check` then adds back the rise of
+the whole water level (:func:`level_rise`) and holds the deflection against the buoyancy model's at the same
+spacing (:func:`buoyancy_twin`) as well as against the closed form.
 """
 
 from __future__ import annotations

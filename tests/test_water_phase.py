@@ -4,8 +4,10 @@ input a water table can have, refused in one line naming the key before any work
 * the hydrostatic tank (2D): after the first half of the run, the bottom pressure within 1% of rho g d, the
   largest speed below 1e-3 sqrt(g d), the level within 1e-3 d, no particle through a wall;
 * added mass: a floe pushed down from rest against the impulsive potential flow's added mass (see the case);
-* the floating beam on water as particles against the same beam on buoyancy alone, both at the same
-  resolution: where the water is still the two water models agree, within 2% at the centre;
+* a floe laid at its draft on water at rest stays there; the flexural-gravity wave's period under a sheet;
+* not here: the floating beam under its load on water as particles, which falls short of the buoyancy model's
+  deflection at the quick spacing too (docs/validation/water.md); its check, ``icesph check
+  floating-beam-water``, runs the buoyancy model beside it and holds each point to 2%;
 * every check of every water case counts the water particles that passed through a wall, a body or the ice.
 """
 
@@ -39,21 +41,6 @@ def test_a_floe_pushed_down_carries_the_water_s_added_mass(tmp_path):
     res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None)
     checks = case_module("added-mass").check(tmp_path / "run", res.series, cfg)
     assert all(c.passed for c in checks), [(c.name, c.measured, c.reference) for c in checks]
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 28 item 4, short: on water as particles the sheet deflects less than "
-                                       "on buoyancy (docs/validation/water.md, What falls short)")
-def test_a_sheet_on_water_at_rest_deflects_as_on_the_buoyancy_model(tmp_path):
-    # the floating beam under its line load, water as particles (quick: four particles through the sheet and
-    # the water), against the same sheet on the buoyancy model at the same spacing, where the water is still:
-    # the deflection at 0, l_c and 2 l_c within 2% of the buoyancy model's, the level's rise added back
-    cfg = _quick("floating-beam-water")
-    res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None)
-    checks = case_module("floating-beam-water").check(tmp_path / "run", res.series, cfg)
-    models = [c for c in checks if c.name.strip().startswith("buoyancy model")]
-    assert len(models) == 3 and np.max(res.series["water_leaks"]) == 0
-    assert all(c.passed for c in models), [(c.name, c.measured, c.reference) for c in models]
 
 
 @pytest.mark.parametrize("override, words", [

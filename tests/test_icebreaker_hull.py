@@ -223,4 +223,9 @@ def test_the_user_stl_runs_in_the_reduced_case_quick(in_user_folder):
     lo, hi = bow_region(cfg, drew["time"])
     assert len(drew["ice"]) > 100 and drew["triangles"] > 1000
     assert np.all((x[drew["ice"]] >= lo) & (x[drew["ice"]] <= hi))
+    # the faces go to matplotlib as one (n, 4, 3) array, not a ragged list, whose padding matplotlib fills with
+    # uninitialised memory and then autoscales on (a CI run read inf there)
+    for ax in axes:
+        (faces,) = [c._faces for c in ax.collections]
+        assert faces.shape == (drew["triangles"] + len(drew["ice"]), 4, 3) and np.all(np.isfinite(faces))
     assert drew["strain"].max() >= material_from_config(cfg.material).softened_strain

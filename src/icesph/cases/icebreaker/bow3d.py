@@ -118,7 +118,11 @@ def bow_figure(snapshot, cfg):
         squares = x[ice][:, None, :] + corners[None]
         light = 0.35 + 0.65 * np.abs(normal @ eye)  # a headlight: faces turned to the camera are bright
         face = np.concatenate([np.c_[paint * light[:, None], np.ones(len(tri))], ice_rgba])
-        ax.add_collection3d(Poly3DCollection(list(tri) + list(squares), facecolors=face, edgecolors="none",
+        # one (n, 4, 3) array: each triangle a quad with its last corner twice. From a ragged list matplotlib
+        # pads the triangles' fourth corner with uninitialised memory and autoscales on it (3.11), which can
+        # read as inf (the limits are set below)
+        quads = np.concatenate([np.concatenate([tri, tri[:, 2:3]], axis=1), squares]) if len(tri) else squares
+        ax.add_collection3d(Poly3DCollection(quads.reshape(-1, 4, 3), facecolors=face, edgecolors="none",
                                              linewidths=0.0, antialiased=False))  # no seams between faces
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])

@@ -1,5 +1,7 @@
 """SPH operators through the solver's kernels: SFDI exactness, artificial stress, dummy interpolation."""
 
+import math
+
 import numpy as np
 import pytest
 import warp as wp
@@ -8,6 +10,7 @@ from icesph.builder import ModelBuilder, lattice_box
 from icesph.integration import Solver, SolverOptions
 from icesph.materials import LinearElastic
 from icesph.sph.artificial_stress import artificial_stress_func
+from icesph.sph.loads import load_travel
 from icesph.state import Body
 from icesph.types import mat_type
 
@@ -124,3 +127,44 @@ def test_loads_share_one_time_window():
     m = model.particle_mass.numpy()
     assert np.sum(m[left] * load[left, 1]) == pytest.approx(-3.0) and np.sum(m[~left] * load[~left, 0]) == pytest.approx(2.0)
     assert np.all(load[left, 0] == 0) and np.all(load[~left, 1] == 0)
+
+
+@pytest.mark.parametrize("x_start,move_start,accel_time", [(0.0, 0.0, 0.0), (0.0137, 0.0, 0.0), (0.0251, 0.0, 0.0),
+                                                            (0.0251, -0.05, 0.2), (-0.1463, -0.3, 0.2)])
+def test_a_moving_load_carries_its_force_at_its_centre_wherever_the_strip_is(x_start, move_start, accel_time):
+    # A strip three cells wide moving along x over a sheet at rest (no stress, no gravity: the first force
+    # evaluation is the load alone): whatever cells its edges cut, the particles carry the whole force, and its
+    # centroid is the strip's centre at t = dt (exact where the strip is a whole number of cells wide: the cells'
+    # centres sample its edges' partial cells symmetrically), spread down each column by mass. Started at
+    # move_start with its speed rising over accel_time, it has travelled U tau^2 / (2 T_a), then U (tau - T_a / 2).
+    dx, half, speed, force = 0.01, 0.015, 0.8, -5.0
+    b = ModelBuilder(dim=2, spacing=dx, h_over_dx=1.3, material=MAT)
+    x = lattice_box([-0.1, 0.0, 0], [0.1, 0.03, 0], dx, 2)
+    b.add_solid(x)
+    b.add_moving_load(np.ones(len(x), bool), (0.0, force, 0.0), half, speed, x_start, (0.0, math.inf),
+                      move_start=move_start, accel_time=accel_time)
+    with pytest.raises(ValueError, match="the model's only load"):
+        b.add_load(x[:, 0] < 0, (0.0, 1.0, 0.0), (0.0, math.inf))
+    model, _ = b.finalize(device="cpu")
+    dt = 1.0e-4
+    s = Solver(model, SolverOptions(gravity=(0.0, 0.0, 0.0)), dt).prime(model.state(), model.state())
+    a = s.particle_a.numpy()[: model.solid_count]
+    m = model.particle_mass.numpy()[: model.solid_count]
+    fy = m * a[:, 1]
+    tau = dt - move_start
+    if accel_time == 0.0:
+        travel = tau
+    elif tau < accel_time:
+        travel = 0.5 * tau * tau / accel_time
+    else:
+        travel = tau - 0.5 * accel_time
+    centre = x_start + speed * travel
+    assert centre == pytest.approx(x_start + speed * float(load_travel(tau, accel_time)), abs=1e-15)
+    assert np.all(a[:, 0] == 0.0) and fy.sum() == pytest.approx(force, rel=1e-12)
+    assert np.sum(fy * x[:, 0]) / fy.sum() == pytest.approx(centre, abs=1e-12)
+    assert np.all(fy[np.abs(x[:, 0] - centre) > half + 0.5 * dx] == 0.0)
+    rows = np.unique(x[:, 1])
+    assert all(np.allclose(fy[x[:, 1] == rows[0]], fy[x[:, 1] == r]) for r in rows)
+    with pytest.raises(ValueError, match="at least half a spacing"):
+        ModelBuilder(dim=2, spacing=dx, h_over_dx=1.3, material=MAT).add_moving_load(
+            np.ones(len(x), bool), (0.0, force, 0.0), 0.4 * dx, speed, 0.0, (0.0, math.inf))

@@ -86,6 +86,9 @@ class ModelBuilder:
         self.surfaces: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.load_window = (0.0, 0.0)
         self.load_ramp = 0.0
+        #: a moving load's (x_start, speed, half_width, cell, move_start, accel_time) (:class:`icesph.state.Model`'s
+        #: load_motion)
+        self.load_motion = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     @property
     def particle_volume(self) -> float:
@@ -141,6 +144,8 @@ class ModelBuilder:
         zero over its first ``ramp`` seconds (0: at once). Every load of a model shares one window and ramp (the
         solver has one): a second load with another is a ValueError, not a silent change of the first one's."""
         window = (float(window[0]), float(window[1]))
+        if self.load_motion[2] > 0.0:
+            raise ValueError("a moving load is the model's only load: this model has one already")
         if self._loads and (window != self.load_window or float(ramp) != self.load_ramp):
             raise ValueError(
                 f"a load acting over {window[0]!r} <= t <= {window[1]!r} s, but the model's loads act over "
@@ -150,6 +155,26 @@ class ModelBuilder:
         self._loads.append((np.asarray(selection), np.asarray(force, dtype=float)))
         self.load_window = window
         self.load_ramp = float(ramp)
+
+    def add_moving_load(self, selection: np.ndarray, force, half_width: float, speed: float, x_start: float,
+                        window: tuple[float, float], ramp: float = 0.0, move_start: float | None = None,
+                        accel_time: float = 0.0) -> None:
+        """A load ``force`` [N] (per metre in 2D) spread evenly over the strip |x - X(t)| <= ``half_width`` [m]
+        of the solid particles ``selection``, acting over ``window`` and rising over ``ramp`` as :meth:`add_load`;
+        its centre X stays at ``x_start`` [m] until ``move_start`` [s] (default: ``window[0]``), then moves
+        along +x, its speed rising linearly from zero to ``speed`` [m/s] over ``accel_time`` [s]
+        (:func:`icesph.sph.loads.load_travel`). Each particle takes the share of the strip that its cell (one
+        spacing wide about its reference x) covers, spread over the selected particles of its column by their
+        masses, so the particles under the strip carry ``force`` exactly wherever it is. The model's only load."""
+        if self._loads:
+            raise ValueError("a moving load is the model's only load: this model has one already")
+        if not half_width >= 0.5 * self.spacing:
+            raise ValueError(f"a moving load's half width {half_width!r} m: expected at least half a spacing "
+                             f"({0.5 * self.spacing!r} m), so that the strip always covers a cell")
+        self.add_load(selection, force, window, ramp)
+        start = float(window[0] if move_start is None else move_start)
+        self.load_motion = (float(x_start), float(speed), float(half_width), float(self.spacing), start,
+                            float(accel_time))
 
     def add_water(self, positions: np.ndarray, density: np.ndarray, *, material, spacing: float,
                   volume: np.ndarray | None = None, h_over_dx: float | None = None,
@@ -226,7 +251,15 @@ class ModelBuilder:
             idx = np.arange(ns)[selection]
             if len(idx) == 0:
                 raise ValueError("a load selects no solid particles")
-            load[idx] += force / mass[idx].sum()
+            if self.load_motion[2] > 0.0:
+                # a whole cell's share, cell / (2 a) of the force, over its column's selected mass
+                half_width, cell = self.load_motion[2], self.load_motion[3]
+                column = np.round(2.0 * x0[idx, 0] / cell).astype(np.int64)  # cell centres or edges alike
+                _, which = np.unique(column, return_inverse=True)
+                column_mass = np.bincount(which, weights=mass[idx])
+                load[idx] += force[None, :] * (cell / (2.0 * half_width)) / column_mass[which][:, None]
+            else:
+                load[idx] += force / mass[idx].sum()
         stress0 = np.zeros((max(1, nb), 3, 3))
         if ns:
             stress0[:ns] = np.concatenate(self._solid_stress)
@@ -275,6 +308,7 @@ class ModelBuilder:
             water=water,
             load_window=self.load_window,
             load_ramp=self.load_ramp,
+            load_motion=self.load_motion,
             host={"x0": x0, "body": body, "normal": normals, "mass": mass,
                   "surfaces": {name: (v, f, next(b for b in self.bodies if b.name == name))
                                for name, (v, f) in self.surfaces.items()}},

@@ -275,7 +275,7 @@ class Diagnostics:
         if self.monitors:
             ns = m.solid_count
             arrays = {"x": state.particle_x.numpy()[:ns], "v": state.particle_v.numpy()[:ns],
-                      "eps_p": eps, "stress": state.particle_stress.numpy()[:ns]}
+                      "eps_p": eps, "stress": state.particle_stress.numpy()[:ns], "time": time}
             if m.water is not None:
                 nb = m.body_end
                 rho = state.particle_rho.numpy()[nb:]

@@ -40,7 +40,7 @@ class Monitor:
     """A case's own measurement, taken at every output step on the host and written to timeseries.csv.
 
     ``columns``: the names it writes; ``sample(arrays)`` gets the solid's state as numpy arrays
-    (``x``, ``v``, ``eps_p``, ``stress``, each indexed like the solid particles; with water particles also
+    (``x``, ``v``, ``eps_p``, ``stress``, each indexed like the solid particles, and the state's ``time`` [s]; with water particles also
     ``water_x``, ``water_v``, ``water_rho``, ``water_p`` (their pressure), ``water_mass``, and the bodies'
     particles' ``body_x`` with their body indices ``body``) and returns one float per column. Keep it a function of the state alone: a resumed run then writes the same rows (events are
     found afterwards, from the columns)."""

@@ -49,6 +49,7 @@ from ..types import mat_type, vec_type
 from ..water.buoyancy import water_forces
 from .fluid import water_pair_func
 from .kernel_function import cubic_spline
+from .loads import load_travel_func
 from .pair import contact_normal_func, pair_terms
 from .params import Features, sph_params_type
 from .work import work_struct
@@ -70,6 +71,7 @@ def momentum_kernel(f: Features):
     wall_pressure = wall_pressure_func(F)
     artificial, hourglass, friction_on = f.artificial, f.hourglass, f.friction
     buoyancy, water, loads = f.buoyancy, f.water, f.loads
+    load_travel = load_travel_func(F)
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(dim, F, f.search, f.multires)
 
@@ -222,6 +224,14 @@ def momentum_kernel(f: Features):
                 scale = F(1.0)
                 if p.load_ramp > F(0.0):
                     scale = wp.min(F(1.0), (t_new - p.load_t_start) / p.load_ramp)
+                if p.load_half_width > F(0.0):
+                    # a moving strip: the part of this particle's cell (about its reference x) that it covers
+                    centre = p.load_x0 + p.load_speed * load_travel(t_new - p.load_move_start, p.load_accel_time)
+                    half_cell = F(0.5) * p.load_cell
+                    x_ref = pr.x0[i][0]
+                    cover = wp.min(x_ref + half_cell, centre + p.load_half_width) - wp.max(
+                        x_ref - half_cell, centre - p.load_half_width)
+                    scale = scale * wp.max(cover, F(0.0)) / p.load_cell
                 acc += scale * pr.load[i]
         if wp.static(friction_on):
             fric = V()

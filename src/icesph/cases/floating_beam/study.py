@@ -12,6 +12,11 @@ which part of the water model or of the solver makes the response depart from th
 ``water`` (of ``floating-beam-water``): the sheet on water as particles against the same sheet on the buoyancy
 model at the same spacing, at the quick spacing under three loads (1, 2 and 3 mm under the load) and on twice
 the depth, and at the shipped spacing (``floating_beam_water``).
+
+``interface`` (of ``floating-beam-water``): where the water's shortfall comes from. The sheet at four particles
+through it, loaded and not, settled for 8 s: the water's force on the sheet's particles (from their water
+impulse over the last second), column by column, against the sinking under the load, and the change of the
+pressure on the tank's bottom, at the run's end and 4 s before (``floating_beam_water_interface``).
 """
 
 from __future__ import annotations
@@ -131,6 +136,82 @@ def water(results: Path, runs: Path, device: str = "cpu") -> Path:
          "at 2 l_c", "centre's motion", "leaks", "particles", "wall [s]"], rows)
 
 
+#: the interface study's runs: the quick spacing, settled for 8 s
+INTERFACE = ["numerics.spacing=0.01", "time.end_time=8.0", "water.settling_time=8.0", "time.snapshot_interval=1.0"]
+
+
+def _columns(run_dir, dx):
+    """The last two snapshots of a run: per column of the sheet (x at t = 0) its bottom row's height at the end
+    [m] and the water's mean vertical force on the column between the two [N/m]; with the water's positions
+    and pressures at the end and 4 s before."""
+    import h5py
+    import numpy as np
+
+    snaps = sorted((Path(run_dir) / "snapshots").glob("snap_*.h5"))
+    with h5py.File(snaps[-2], "r") as a, h5py.File(snaps[-1], "r") as b:
+        ice = b["body"][...] < 0
+        force = (b["water_impulse"][...] - a["water_impulse"][...])[ice] / (b.attrs["time"] - a.attrs["time"])
+        x0 = (b["position"][...] - b["displacement"][...])[ice]
+        y = b["position"][...][ice, 1]
+        water = [(f["water/position"][...], f["water/pressure"][...]) for f in (b,)]
+    with h5py.File(snaps[-5], "r") as e:
+        water.append((e["water/position"][...], e["water/pressure"][...]))
+    column = np.round(2.0 * x0[:, 0] / dx).astype(int)
+    keys, which = np.unique(column, return_inverse=True)
+    bottom = x0[:, 1] < x0[:, 1].min() + 0.5 * dx
+    height = np.bincount(which[bottom], weights=y[bottom]) / np.bincount(which[bottom])
+    return 0.5 * dx * keys, height, np.bincount(which, weights=force[:, 1]), water
+
+
+def interface(results: Path, runs: Path, device: str = "cpu") -> Path:
+    """The loaded and the unloaded sheet on water as particles, settled for 8 s at four particles through it:
+    column by column, the sinking under the load, the change of the water's force on the column over rho_w g
+    dx (Winkler: the sinking plus the rise of the whole level, the same everywhere) and of the pressure on the
+    tank's bottom (a fluid at rest: the same everywhere)."""
+    import numpy as np
+
+    done = {}
+    for name, load_ in (("loaded", None), ("unloaded", 0.0)):
+        cfg = load_case("floating-beam-water", INTERFACE + ([] if load_ is None else [f"setup.line_load={load_}"]))
+        done[name] = (cfg, completed_run(cfg, runs / name, device=device, plots=False))
+    cfg = done["loaded"][0]
+    dx, w = cfg.numerics.spacing, cfg.water
+    rho_g = w.density * 9.81
+    xc, yl, fl, wl = _columns(done["loaded"][1].out_dir, dx)
+    _, yu, fu, wu = _columns(done["unloaded"][1].out_dir, dx)
+    sinking = yu - yl
+    force = (fl - fu) / (rho_g * dx)
+
+    def bottom_dp(k, xv):
+        (_, pa), (xb, pb) = wl[k], wu[k]
+        near = (xb[:, 1] < xb[:, 1].min() + 2.5 * dx) & (np.abs(xb[:, 0] - xv) < 0.05)
+        return float(np.mean(pa[near] - pb[near]))
+
+    rows = []
+    for xv in (0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9):
+        k = int(np.argmin(np.abs(xc - xv)))
+        rows.append([f"{xc[k]:.3f}", f"{sinking[k] * 1e3:.4f}", f"{force[k] * 1e3:.4f}",
+                     f"{(force[k] - sinking[k]) * 1e3:.4f}", f"{bottom_dp(0, xv):.3f}", f"{bottom_dp(1, xv):.3f}"])
+    rise = fb.level_rise(cfg)
+    t_end = cfg.time.end_time
+    return write_table(
+        results / "floating_beam_water_interface.md",
+        f"The floating beam on water as particles at four particles through the sheet (dx = {dx:g} m), with the "
+        f"load ({cfg.setup.line_load:g} N/m) and without it, the water settling at {w.settling_rate:g}/s for "
+        f"{t_end:g} s, and the difference of the two at its end. 'water's force': the change of the water's "
+        "vertical force on the sheet's column (its mean over the last second) over rho_w g dx, which on the "
+        "Winkler foundation (and on water at rest) is the sinking plus the rise of the whole level, the same at "
+        "every x: the last but two column. The bottom's pressure, which on water at rest rises by the same "
+        "P / W everywhere, is the mean over the bottom's three rows within 0.05 m of x.",
+        ["x [m]", "sinking [mm]", "water's force / (rho_w g dx) [mm]", "force less sinking [mm]",
+         f"bottom's pressure change at {t_end:g} s [Pa]", f"at {t_end - 4.0:g} s [Pa]"],
+        rows,
+        tail=["", f"The rise of the whole level, P / (rho_w g W): {rise * 1e3:.4f} mm; the bottom's uniform rise on "
+                  f"water at rest, P / W: {cfg.setup.line_load / (w.tank_x[1] - w.tank_x[0]):.3f} Pa. Total "
+                  f"change of the water's force on the sheet: {float(np.sum(fl - fu)):.4f} N/m "
+                  f"(the load: {cfg.setup.line_load:g} N/m)."])
+
+
 STUDIES = [
     Study("convergence", "the deflection at several spacings against the Winkler closed forms",
           lambda p: p.add_argument("--spacings", nargs="+", type=float, default=[0.0066667, 0.005, 0.0033333]),
@@ -139,6 +220,8 @@ STUDIES = [
           lambda p: None, lambda a: load(a.results, a.runs, a.device), "runs/winkler-load"),
     Study("water", "floating-beam-water: the sheet on water as particles against the buoyancy model",
           lambda p: None, lambda a: water(a.results, a.runs, a.device), "runs/floating-beam-water-study"),
+    Study("interface", "floating-beam-water: the water's force on the sheet and the bottom's pressure at rest",
+          lambda p: None, lambda a: interface(a.results, a.runs, a.device), "runs/floating-beam-water-interface"),
 ]
 
 

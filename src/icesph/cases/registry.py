@@ -41,6 +41,8 @@ CASES = {
     "added-mass": "added_mass",
     "added-mass-plate": "added_mass/case_plate.toml",
     "flexural-wave": "flexural_wave",
+    "moving-load": "moving_load",
+    "moving-load-buoyancy": "moving_load/case_buoyancy.toml",
     "sloping-structure-31mpa": "sloping_structure/case_31mpa.toml",
 }
 

@@ -48,8 +48,9 @@ from ..level_ice import floating_case
 __all__ = ["build", "check", "postprocess", "QUICK", "SHOULDER", "DEFLECTION_TOLERANCE", "STEADY",
            "BUOYANCY_CONTEXT_DEPTH", "parameters", "references", "deflections", "LoadFrameProfile"]
 
-#: the quick variant (tests): the shipped case, shorter at rest and at speed
-QUICK = []
+#: the quick variant: the shipped case itself (340 s of CPU), which the test suite does not run. Nothing cheaper
+#: reads true: at h/2 water leaks into the sheet, and a shorter run has not shed the start's transient
+QUICK: list[str] = []
 
 #: the shoulders where the deflection is taken from, ahead of and behind the load [l_c]
 SHOULDER = 4.0

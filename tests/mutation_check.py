@@ -254,7 +254,7 @@ MUTATIONS = [
      "src/icesph/water/tank.py", "return density * (1.0 + gravity * depth / sound_speed ** 2)",
      "return density * (1.0 - gravity * depth / sound_speed ** 2)", [WATER_PHASE]),
     ("moving-load-cover", "moving load", "a cell the strip's edge cuts carries a whole cell's share",
-     "src/icesph/sph/momentum.py", "scale = scale * wp.max(cover, F(0.0)) / p.load_cell",
+     "src/icesph/sph/momentum.py", "scale = scale * wp.max(cover, F(0.0)) / p.cell",
      "scale = scale * wp.where(cover > F(0.0), F(1.0), F(0.0))", [OPERATORS]),
     ("moving-load-travel-x2", "moving load", "the accelerating strip travels U tau^2 / T_a, twice as far",
      "src/icesph/sph/loads.py", "return F(0.5) * tau * tau / accel_time", "return tau * tau / accel_time",

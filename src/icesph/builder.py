@@ -10,7 +10,7 @@ import warp as wp
 from .state import Body, Model, Phase
 from .types import numpy_dtype, scalar_type, vec_type
 
-__all__ = ["ModelBuilder", "lattice_box", "TooManyParticles", "MAX_PARTICLES", "WATER_BODY"]
+__all__ = ["ModelBuilder", "lattice_box", "lattice_columns", "TooManyParticles", "MAX_PARTICLES", "WATER_BODY"]
 
 #: the ``body`` tag of water particles in ``Model.host["body"]`` (the ice's is -1, a body's its index)
 WATER_BODY = -2
@@ -50,6 +50,14 @@ def lattice_box(lo, hi, spacing: float, dim: int) -> np.ndarray:
     return np.stack([g.ravel() for g in grid], axis=1)
 
 
+def lattice_columns(x: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """The lattice columns (along x) of points x (k, 3) laid at ``spacing`` (cell centres or edges alike):
+    each point's column (k,), numbered 0, 1, ... along +x, and each column's x [m]."""
+    key = np.round(2.0 * np.asarray(x, dtype=float)[:, 0] / spacing).astype(np.int64)
+    keys, which = np.unique(key, return_inverse=True)
+    return which, 0.5 * spacing * keys
+
+
 class ModelBuilder:
     """Collect solid particles, bodies of dummy particles, water particles and loads; :meth:`finalize` makes
     the Model.
@@ -86,9 +94,9 @@ class ModelBuilder:
         self.surfaces: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.load_window = (0.0, 0.0)
         self.load_ramp = 0.0
-        #: a moving load's (x_start, speed, half_width, cell, move_start, accel_time) (:class:`icesph.state.Model`'s
+        #: a moving load's (x_start, speed, half_width, move_start, accel_time) (:class:`icesph.state.Model`'s
         #: load_motion)
-        self.load_motion = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        self.load_motion = (0.0, 0.0, 0.0, 0.0, 0.0)
 
     @property
     def particle_volume(self) -> float:
@@ -173,8 +181,7 @@ class ModelBuilder:
                              f"({0.5 * self.spacing!r} m), so that the strip always covers a cell")
         self.add_load(selection, force, window, ramp)
         start = float(window[0] if move_start is None else move_start)
-        self.load_motion = (float(x_start), float(speed), float(half_width), float(self.spacing), start,
-                            float(accel_time))
+        self.load_motion = (float(x_start), float(speed), float(half_width), start, float(accel_time))
 
     def add_water(self, positions: np.ndarray, density: np.ndarray, *, material, spacing: float,
                   volume: np.ndarray | None = None, h_over_dx: float | None = None,
@@ -252,12 +259,11 @@ class ModelBuilder:
             if len(idx) == 0:
                 raise ValueError("a load selects no solid particles")
             if self.load_motion[2] > 0.0:
-                # a whole cell's share, cell / (2 a) of the force, over its column's selected mass
-                half_width, cell = self.load_motion[2], self.load_motion[3]
-                column = np.round(2.0 * x0[idx, 0] / cell).astype(np.int64)  # cell centres or edges alike
-                _, which = np.unique(column, return_inverse=True)
+                # a whole cell's share, dx / (2 a) of the force, over its column's selected mass
+                which, _ = lattice_columns(x0[idx], self.spacing)
                 column_mass = np.bincount(which, weights=mass[idx])
-                load[idx] += force[None, :] * (cell / (2.0 * half_width)) / column_mass[which][:, None]
+                share = self.spacing / (2.0 * self.load_motion[2])
+                load[idx] += force[None, :] * share / column_mass[which][:, None]
             else:
                 load[idx] += force / mass[idx].sum()
         stress0 = np.zeros((max(1, nb), 3, 3))

@@ -140,11 +140,11 @@ class Model:
     only :meth:`state` reads it: 36 bytes per particle in float32 that a run does not hold on the device);
     particle_body: -1 for the deformable solid, else the body index, (n,); particle_load: external load as an
     acceleration [m/s^2] acting while ``load_window`` holds, (n, 3) (None for a model without loads);
-    load_motion: (x_start [m], speed [m/s], half_width [m], cell [m], move_start [s], accel_time [s]) of a load
-    that moves along x (half_width 0: the load stays where it is): at x_start until move_start, its speed then
+    load_motion: (x_start [m], speed [m/s], half_width [m], move_start [s], accel_time [s]) of a load that
+    moves along x (half_width 0: the load stays where it is): at x_start until move_start, its speed then
     rising linearly to ``speed`` over accel_time; a moving load's particle_load is what a particle takes when
-    the strip |x - X(t)| <= half_width covers its whole cell (of width ``cell`` about its reference x), and a
-    share of it where the strip covers part of the cell;
+    the strip |x - X(t)| <= half_width covers its whole cell (one ``spacing`` wide about its reference x), and
+    a share of it where the strip covers part of the cell;
     particle_normal: the outward surface normal of a body particle
     with unilateral (frictionless or Coulomb) contact, zero elsewhere, (n, 3); body_friction: the Coulomb
     friction coefficient of each body, (bodies,); body_velocity: the bodies' velocities in the current step [m/s],
@@ -182,7 +182,7 @@ class Model:
     water: Phase | None = None
     load_window: tuple[float, float] = (0.0, 0.0)
     load_ramp: float = 0.0
-    load_motion: tuple[float, float, float, float, float, float] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    load_motion: tuple[float, float, float, float, float] = (0.0, 0.0, 0.0, 0.0, 0.0)
     host: dict = field(default_factory=dict)
 
     def __post_init__(self):

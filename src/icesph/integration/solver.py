@@ -285,8 +285,8 @@ class Solver:
         p.load_t_start = F(model.load_window[0])
         p.load_t_end = F(model.load_window[1])
         p.load_ramp = F(model.load_ramp)
-        (p.load_x0, p.load_speed, p.load_half_width, p.load_cell, p.load_move_start,
-         p.load_accel_time) = (F(v) for v in model.load_motion)
+        p.load_x0, p.load_speed, p.load_half_width, p.load_move_start, p.load_accel_time = (
+            F(v) for v in model.load_motion)
         V = vec_type(F)
         w = options.water
         p.cell = F(model.spacing)

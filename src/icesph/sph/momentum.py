@@ -227,11 +227,11 @@ def momentum_kernel(f: Features):
                 if p.load_half_width > F(0.0):
                     # a moving strip: the part of this particle's cell (about its reference x) that it covers
                     centre = p.load_x0 + p.load_speed * load_travel(t_new - p.load_move_start, p.load_accel_time)
-                    half_cell = F(0.5) * p.load_cell
+                    half_cell = F(0.5) * p.cell
                     x_ref = pr.x0[i][0]
                     cover = wp.min(x_ref + half_cell, centre + p.load_half_width) - wp.max(
                         x_ref - half_cell, centre - p.load_half_width)
-                    scale = scale * wp.max(cover, F(0.0)) / p.load_cell
+                    scale = scale * wp.max(cover, F(0.0)) / p.cell
                 acc += scale * pr.load[i]
         if wp.static(friction_on):
             fric = V()

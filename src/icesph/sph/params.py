@@ -66,8 +66,8 @@ def sph_params_type(F):
         control's coefficient zeta [-]; ice_normal (0/1): frictionless contact along the ice's normal;
         dt: time step [s]; gravity [m/s^2]; load_t_start, load_t_end: the window in which external loads
         act [s]; load_ramp: they rise linearly from zero over this time from load_t_start [s] (0: at once);
-        load_x0, load_speed, load_half_width, load_cell, load_move_start, load_accel_time: a load moving along
-        x (:class:`icesph.state.Model`'s ``load_motion``; load_half_width 0: the loads stay put).
+        load_x0, load_speed, load_half_width, load_move_start, load_accel_time: a load moving along x, over cells
+        of width ``cell`` (:class:`icesph.state.Model`'s ``load_motion``; load_half_width 0: the loads stay put).
 
         The buoyancy model (:mod:`icesph.water.buoyancy`): water_on (0/1), water_level [m], water_density
         [kg/m^3], up (unit vector against gravity), g_mag [m/s^2], cell (the particle size dx) [m],
@@ -106,7 +106,6 @@ def sph_params_type(F):
         load_x0: F
         load_speed: F
         load_half_width: F
-        load_cell: F
         load_move_start: F
         load_accel_time: F
         water_on: wp.int32

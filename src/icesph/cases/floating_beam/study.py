@@ -141,26 +141,35 @@ INTERFACE = ["numerics.spacing=0.01", "time.end_time=8.0", "water.settling_time=
 
 
 def _columns(run_dir, dx):
-    """The last two snapshots of a run: per column of the sheet (x at t = 0) its bottom row's height at the end
-    [m] and the water's mean vertical force on the column between the two [N/m]; with the water's positions
-    and pressures at the end and 4 s before."""
+    """Per column of the sheet (x at t = 0): its bottom row's height at the run's end [m] and the water's mean
+    vertical force on the column over the last second [N/m] (from the snapshots' water impulse, counted from
+    t = 0); with the water's positions and pressures at the end and 4 s before."""
     import h5py
     import numpy as np
 
+    from ...builder import lattice_columns
+
     snaps = sorted((Path(run_dir) / "snapshots").glob("snap_*.h5"))
-    with h5py.File(snaps[-2], "r") as a, h5py.File(snaps[-1], "r") as b:
+    times = []
+    for path in snaps:
+        with h5py.File(path, "r") as f:
+            times.append(float(f.attrs["time"]))
+    def before(seconds):
+        return snaps[int(np.argmin(np.abs(np.array(times) - (times[-1] - seconds))))]
+
+    earlier = before(4.0)
+    with h5py.File(before(1.0), "r") as a, h5py.File(snaps[-1], "r") as b:
         ice = b["body"][...] < 0
         force = (b["water_impulse"][...] - a["water_impulse"][...])[ice] / (b.attrs["time"] - a.attrs["time"])
         x0 = (b["position"][...] - b["displacement"][...])[ice]
         y = b["position"][...][ice, 1]
-        water = [(f["water/position"][...], f["water/pressure"][...]) for f in (b,)]
-    with h5py.File(snaps[-5], "r") as e:
+        water = [(b["water/position"][...], b["water/pressure"][...])]
+    with h5py.File(earlier, "r") as e:
         water.append((e["water/position"][...], e["water/pressure"][...]))
-    column = np.round(2.0 * x0[:, 0] / dx).astype(int)
-    keys, which = np.unique(column, return_inverse=True)
+    which, xc = lattice_columns(x0, dx)
     bottom = x0[:, 1] < x0[:, 1].min() + 0.5 * dx
     height = np.bincount(which[bottom], weights=y[bottom]) / np.bincount(which[bottom])
-    return 0.5 * dx * keys, height, np.bincount(which, weights=force[:, 1]), water
+    return xc, height, np.bincount(which, weights=force[:, 1]), water
 
 
 def interface(results: Path, runs: Path, device: str = "cpu") -> Path:
@@ -170,13 +179,15 @@ def interface(results: Path, runs: Path, device: str = "cpu") -> Path:
     tank's bottom (a fluid at rest: the same everywhere)."""
     import numpy as np
 
+    from ...water.buoyancy import up_axis
+
     done = {}
     for name, load_ in (("loaded", None), ("unloaded", 0.0)):
         cfg = load_case("floating-beam-water", INTERFACE + ([] if load_ is None else [f"setup.line_load={load_}"]))
         done[name] = (cfg, completed_run(cfg, runs / name, device=device, plots=False))
     cfg = done["loaded"][0]
     dx, w = cfg.numerics.spacing, cfg.water
-    rho_g = w.density * 9.81
+    rho_g = w.density * up_axis(cfg.physics.gravity)[1]
     xc, yl, fl, wl = _columns(done["loaded"][1].out_dir, dx)
     _, yu, fu, wu = _columns(done["unloaded"][1].out_dir, dx)
     sinking = yu - yl

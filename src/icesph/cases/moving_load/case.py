@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...builder import lattice_box
+from ...builder import lattice_box, lattice_columns
 from ...errors import CaseError
 from ...measures import Monitor
 from ...water import floating_draft, hydrostatic_stress
@@ -77,20 +77,18 @@ def parameters(cfg) -> dict:
     """The plate and the water as the closed form takes them: ``rigidity`` D [N m], ``thickness`` h [m],
     ``depth`` under the sheet d [m] (the buoyancy model, whose closed form does not depend on it:
     :data:`BUOYANCY_CONTEXT_DEPTH`), ``lc`` [m], ``half_width`` a [m], ``c_min`` [m/s] (water's inertia
-    in) and ``c_plate`` [m/s] (the buoyancy model's critical speed), ``g`` [m/s^2]."""
+    in), ``g`` [m/s^2]."""
     g = floating_case(cfg, "moving-load", 2)
     m, w = cfg.material, cfg.water
     _, h, draft, a = _geometry(cfg)
     D = rigidity(m.youngs_modulus, m.poisson_ratio, h)
     d = getattr(w, "depth", BUOYANCY_CONTEXT_DEPTH) - draft
     c_min, _ = minimum_phase_speed(D, m.density, h, w.density, g, d)
-    c_plate, _ = minimum_phase_speed(D, m.density, h, w.density, g, d, water_inertia=False)
     return dict(rigidity=D, thickness=h, depth=d, lc=(D / (w.density * g)) ** 0.25, half_width=a, c_min=c_min,
-                c_plate=c_plate, g=g)
+                g=g)
 
 
-def _delta(cfg, speed: float, water_inertia: bool) -> float:
-    p = parameters(cfg)
+def _delta(cfg, p: dict, speed: float, water_inertia: bool) -> float:
     x = np.array([0.0, SHOULDER * p["lc"], -SHOULDER * p["lc"]])
     w = moving_load_deflection(x, cfg.setup.line_load, p["half_width"], speed, p["rigidity"], cfg.material.density,
                                p["thickness"], cfg.water.density, p["g"], p["depth"], water_inertia)
@@ -101,8 +99,8 @@ def references(cfg) -> dict:
     """The closed forms' deflection under the load less its shoulders' mean [m] (module text): ``water`` (the
     water's inertia in), ``buoyancy`` (the plate's own inertia alone: the buoyancy model) at the case's speed,
     and ``static`` (at rest, both)."""
-    U = cfg.setup.load_speed
-    return dict(water=_delta(cfg, U, True), buoyancy=_delta(cfg, U, False), static=_delta(cfg, 0.0, True))
+    U, p = cfg.setup.load_speed, parameters(cfg)
+    return dict(water=_delta(cfg, p, U, True), buoyancy=_delta(cfg, p, U, False), static=_delta(cfg, p, 0.0, True))
 
 
 def _load_centre(cfg, t):
@@ -120,11 +118,8 @@ class LoadFrameProfile(Monitor):
     def __init__(self, rows: np.ndarray, x0: np.ndarray, cfg):
         self.rows = np.asarray(rows)
         x0 = np.asarray(x0, dtype=float)
-        dx = cfg.numerics.spacing
-        column = np.round(2.0 * x0[:, 0] / dx).astype(np.int64)
-        _, self.which = np.unique(column, return_inverse=True)
+        self.which, self.xc = lattice_columns(x0, cfg.numerics.spacing)
         self.count = np.bincount(self.which)
-        self.xc = np.bincount(self.which, weights=x0[:, 0]) / self.count
         self.y0 = x0[:, 1].copy()
         self.cfg = cfg
         self.reach = SHOULDER * parameters(cfg)["lc"]
@@ -183,11 +178,15 @@ def build(cfg, builder) -> CaseBuild:
     return CaseBuild(monitors=[LoadFrameProfile(np.nonzero(mid)[0], x[mid], cfg)])
 
 
+def _relative(series) -> np.ndarray:
+    """The deflection under the load less its shoulders' mean [m], at each sample."""
+    return (np.asarray(series["w_load"], dtype=float)
+            - 0.5 * (np.asarray(series["w_ahead"], dtype=float) + np.asarray(series["w_behind"], dtype=float)))
+
+
 def _window(series, lo: float, hi: float) -> dict:
     t = np.asarray(series["time"], dtype=float)
-    inside = (t >= lo - 1e-12) & (t <= hi + 1e-12)
-    d = (np.asarray(series["w_load"], dtype=float)
-         - 0.5 * (np.asarray(series["w_ahead"], dtype=float) + np.asarray(series["w_behind"], dtype=float)))[inside]
+    d = _relative(series)[(t >= lo - 1e-12) & (t <= hi + 1e-12)]
     mean = float(np.mean(d)) if len(d) else float("nan")
     return dict(mean=mean, motion=float(np.ptp(d) / abs(mean)) if len(d) and mean else float("nan"),
                 samples=int(len(d)))
@@ -248,8 +247,7 @@ def postprocess(run_dir, series, cfg) -> list[Path]:
 
     ref = references(cfg)
     t = np.asarray(series["time"], dtype=float)
-    d = (np.asarray(series["w_load"], dtype=float)
-         - 0.5 * (np.asarray(series["w_ahead"], dtype=float) + np.asarray(series["w_behind"], dtype=float)))
+    d = _relative(series)
     U, c_min = cfg.setup.load_speed, parameters(cfg)["c_min"]
     fig, ax = plt.subplots(figsize=(7.0, 3.8))
     ax.plot(t, d * 1e3, "k-", lw=1.4, label=f"icesph, water {'as particles' if cfg.water.model == 'particles' else 'by buoyancy'}")

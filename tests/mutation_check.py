@@ -232,6 +232,12 @@ MUTATIONS = [
     ("water-pressure-sign", "water momentum (WCSPH)", "the pressure pair force with its sign flipped",
      "src/icesph/sph/fluid.py", "return -(vol_i * vol_j * (p_i + p_j)) * gradw + f_visc",
      "return (vol_i * vol_j * (p_i + p_j)) * gradw + f_visc", [WATER_PAIRS, WATER_PHASE]),
+    ("interface-core-sign", "interface core (coarse water on fine ice)", "the core pulls the water in, not out",
+     "src/icesph/sph/fluid.py", "scale += p.w_core_force * q * q / r", "scale -= p.w_core_force * q * q / r",
+     [WATER_PAIRS]),
+    ("interface-core-linear", "interface core (coarse water on fine ice)", "the core's force falls as (1 - r/r0), "
+     "not its square", "src/icesph/sph/fluid.py", "scale += p.w_core_force * q * q / r",
+     "scale += p.w_core_force * q / r", [WATER_PAIRS]),
     ("water-continuity-sign", "water continuity", "the velocity divergence with its sign flipped",
      "src/icesph/sph/fluid.py", "div += volj * wp.dot(vi - vj, gradw)", "div -= volj * wp.dot(vi - vj, gradw)",
      [WATER_PAIRS, WATER_PHASE]),

@@ -229,3 +229,44 @@ def test_ice_and_water_exchange_momentum_equally_and_oppositely(device):
     on_water = np.sum(m[ns:, None] * a[ns:], axis=0)
     assert on_ice[1] > 10.0  # the water at 800 Pa pushes the ice up
     assert np.abs(on_ice + on_water).max() < 1e-9 * abs(on_ice[1])
+
+
+def test_water_coarser_than_the_ice_is_held_off_it_by_the_interface_core(device):
+    # water at twice the ice's spacing: a water particle lifted to within the core radius of the ice's
+    # particles (0.6 of the mean spacing) is pushed back by K (1 - r/r0)^2 from each, K = 0.1 rho_w c0^2 dx_s,
+    # on top of the pressure pair term at the water's kernel (no gravity: every pressure is the water's 800 Pa,
+    # the ice's in each pair too); the ice takes the same forces back, so the total is still zero
+    from icesph.sph.fluid import CORE_FORCE, CORE_RADIUS
+
+    ice = LinearElastic(density=900.0, youngs_modulus=1e6, poisson_ratio=0.3)
+    xi = lattice_box([0.0, 0.1, 0], [0.2, 0.15, 0], DX, 2)
+    xw = lattice_box([0.0, 0.0, 0], [0.2, 0.1, 0], 2 * DX, 2)
+    lifted = int(np.argmin(np.linalg.norm(xw - [0.11, 0.09, 0], axis=1)))
+    xw[lifted, 1] += DX  # 5 mm below the ice's first row, 7.1 mm from its two nearest particles
+    b = _builder(material=ice)
+    b.add_solid(xi)
+    b.add_water(xw, RHO0 + 2.0, material=_fluid(), spacing=2 * DX, h_over_dx=HW, kernel="wendland-c2")
+    model, solver, s, _ = _solver(b, (0.0, 0.0, 0.0), 1e-5, device)
+    a = s.particle_a.numpy()
+    m = model.particle_mass.numpy()
+    ns = model.solid_count
+    p = C0**2 * 2.0
+    h = HW * 2 * DX
+    allx = np.concatenate([xi, xw])
+    allv = np.concatenate([np.full(len(xi), DX * DX), np.full(len(xw), (2 * DX) ** 2)])
+    d = xw[lifted] - allx
+    r = np.linalg.norm(d, axis=1)
+    near = (r > 0) & (r < 2 * h)
+    grad = (_dwdr(r[near], h, 2) / r[near])[:, None] * d[near]
+    vi = (2 * DX) ** 2
+    force = -np.sum((vi * allv[near] * 2 * p)[:, None] * grad, axis=0)
+    r0 = CORE_RADIUS * 0.5 * (DX + 2 * DX)
+    k = CORE_FORCE * RHO0 * C0**2 * DX
+    core = (np.arange(len(allx)) < len(xi)) & (r < r0)
+    assert core.sum() == 2
+    force += np.sum((k * (1 - r[core] / r0) ** 2 / r[core])[:, None] * d[core], axis=0)
+    assert force[1] < 0.0  # pushed back down, away from the ice
+    assert a[ns + lifted] == pytest.approx(force / m[ns + lifted], rel=1e-5, abs=1e-9)
+    on_ice = np.sum(m[:ns, None] * a[:ns], axis=0)
+    on_water = np.sum(m[ns:, None] * a[ns:], axis=0)
+    assert np.abs(on_ice + on_water).max() < 1e-9 * abs(on_ice[1])

@@ -47,7 +47,7 @@ def body_impulse_kernel(f: Features):
     kern = cubic_spline(F)
     _, pair_tensor = pair_terms(F, f.kernel_correction, f.artificial)
     contact_normal = contact_normal_func(F)
-    water_pair = water_pair_func(F, f.water_kernel)
+    water_pair = water_pair_func(F, f.water_kernel, f.multires)
     wall_pressure = wall_pressure_func(F)
     artificial, friction_on, water = f.artificial, f.friction, f.water
     NB = neighbor_struct(F)

@@ -43,7 +43,7 @@ from ..boundaries.dummy import dummy_stress_kernel
 from ..materials.kernels import constitutive_kernel
 from ..memory import free_bytes, reachable_arrays
 from ..neighbors import NeighborList
-from ..sph.fluid import fluid_density_gradient_kernel, fluid_momentum_kernel, fluid_rates_kernel
+from ..sph.fluid import fluid_density_gradient_kernel, fluid_momentum_kernel, fluid_rates_kernel, interface_core
 from ..sph.kernel_function import kernel_normalisation, kernel_value, wendland_normalisation
 from ..sph.momentum import momentum_kernel
 from ..sph.params import Features, sph_params_type
@@ -164,7 +164,8 @@ def neighbor_capacity(model: Model, options: SolverOptions) -> int:
     neighbours any particle of the model has at its reference positions times :data:`NEIGHBOR_MARGIN`,
     rounded up to a multiple of 8, and at most the lattice estimate with its margin of 1.6 (the table is
     the largest array of a run: 56% of its memory in 3D with the lattice estimate). With water at a larger
-    spacing, a particle at the interface meets both phases' neighbours, so the lattice cap counts both."""
+    spacing, a particle at the interface meets both phases' neighbours, so the lattice cap counts both: a water
+    particle with half its reach among the finer phase's particles."""
     if options.max_neighbors:
         return options.max_neighbors
     h = model.smoothing_length
@@ -172,7 +173,12 @@ def neighbor_capacity(model: Model, options: SolverOptions) -> int:
     cap = _default_max_neighbors(model.dim, (2.0 * h + skin) / (2.0 * model.spacing))
     water_radius = _water_radius(model)
     if water_radius is not None:
-        cap *= 2
+        # a water particle against the ice or a wall: half its reach among the finer phase's particles, half
+        # among its own (with the lattice estimate's margin; the cap was twice the ice's, which a 2D water
+        # particle under a sheet at twice the ice's spacing already exceeds at t = 0: 118 against 96)
+        reach = water_radius + skin
+        half = [0.5 * _default_max_neighbors(model.dim, reach / (2.0 * dx)) for dx in (model.spacing, model.water.spacing)]
+        cap = max(cap, int(math.ceil(sum(half) / 8.0) * 8))
     peak = NeighborList.peak_count(model.particle_x0, model.dim, model.scalar, 2.0 * h, skin,
                                    water_start=model.body_end, water_radius=water_radius)
     return min(cap, int(math.ceil(NEIGHBOR_MARGIN * max(peak, 1) / 8.0) * 8))
@@ -320,6 +326,9 @@ class Solver:
             p.w_alpha = F(ph.material.viscosity_alpha)
             p.w_delta = F(ph.material.diffusion)
             p.w_speed_limit = F(ph.material.sound_speed)
+            core_radius, core_force = interface_core(model)
+            p.w_core_radius = F(core_radius)
+            p.w_core_force = F(core_force)
             lo, hi = fluid.damping_x
             big = 1.0e30
             p.damp_x_lo = F(max(lo, -big))

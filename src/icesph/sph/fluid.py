@@ -46,6 +46,15 @@ phases' where a pair mixes two spacings, so the pair term is the same seen from 
   antisymmetric in i and j, so the water and whatever it touches exchange momentum equally and oppositely:
   the ice's and the bodies' passes add the same term from their side.
 
+Where the water is coarser than the ice (``water.spacing_ratio = 2``), a water-solid pair also carries a core
+repulsion, :math:`K (1 - r/r_0)^2` along the pair for :math:`r < r_0`, with :math:`r_0` 0.6 of the mean of
+the two spacings (a pair's distance at the start is that mean) and :math:`K = 0.1 \rho_w c_0^2\,
+dx_s^{d-1}` (:func:`interface_core`). A sheet thinner than the coarse water's kernel reaches is no full wall:
+the kernel overhangs its top, the water's pressure then pushes the water particles next to it into it, and
+the pressure pair force, whose gradient vanishes at r = 0, holds nothing back at the ice's scale (without
+the core two water particles ended inside the flexural-wave tank's sheet). The core acts only on a water
+particle that has come within 0.6 of its start distance, and as a pair force it keeps momentum balanced.
+
 The step is the ice's velocity Verlet (:mod:`icesph.integration.solver`): :func:`fluid_rates_kernel` moves the
 water and advances its density, and the pressure with it; :func:`fluid_momentum_kernel` closes the step.
 """
@@ -62,7 +71,7 @@ from .kernel_function import cubic_spline, wendland_c2
 from .params import Features, sph_params_type
 from .work import work_struct
 
-__all__ = ["water_kernel", "water_pair_func", "fluid_density_gradient_kernel", "fluid_rates_kernel",
+__all__ = ["water_kernel", "water_pair_func", "interface_core", "fluid_density_gradient_kernel", "fluid_rates_kernel",
            "fluid_momentum_kernel"]
 
 
@@ -72,14 +81,15 @@ def water_kernel(F, name: str):
 
 
 @functools.cache
-def water_pair_func(F, kernel: str = "cubic-spline"):
+def water_pair_func(F, kernel: str = "cubic-spline", core: bool = False):
     """Device functions of a pair with a water particle in it, at the water's kernel (``p.w_*``):
 
     ``parts(xij, vij, rho_i, rho_j, m_i, m_j, p) -> (W_ij, grad_i W_ij, f_visc)``: the kernel, its gradient
     and the viscous pair force on i, all zero beyond the support; ``force(xij, vij, vol_i, vol_j, P_i, P_j,
     rho_i, rho_j, m_i, m_j, p)``: the whole pair force on i [N] (per metre in 2D) of two water particles;
     ``pressure_force(xij, vol_i, vol_j, P_i, P_j, p)``: its pressure part, all of a water-solid pair's (the
-    water slips along the ice and the walls, as the ice does along bodies)."""
+    water slips along the ice and the walls, as the ice does along bodies), with, where ``core`` (water
+    coarser than the ice), the interface's core repulsion (:func:`interface_core`)."""
     V = vec_type(F)
     P = sph_params_type(F)
     kern = water_kernel(F, kernel)
@@ -112,9 +122,31 @@ def water_pair_func(F, kernel: str = "cubic-spline"):
         if r2 >= p.w_support_sq or r2 == F(0.0):
             return V()
         r = wp.sqrt(r2)
-        return -(vol_i * vol_j * (p_i + p_j) * kern.dwdr(r, p.w_inv_h, p.w_kernel_norm) / r) * xij
+        scale = -(vol_i * vol_j * (p_i + p_j) * kern.dwdr(r, p.w_inv_h, p.w_kernel_norm) / r)
+        if wp.static(core):
+            if r < p.w_core_radius:
+                q = F(1.0) - r / p.w_core_radius
+                scale += p.w_core_force * q * q / r
+        return scale * xij
 
     return DeviceFunctions(parts=parts, force=force, pressure_force=pressure_force)
+
+
+#: the interface's core radius over the mean of the two phases' spacings, and its force at contact over
+#: rho_w c0^2 dx_s^(dim-1) (module text; :func:`interface_core`)
+CORE_RADIUS = 0.6
+CORE_FORCE = 0.1
+
+
+def interface_core(model) -> tuple[float, float]:
+    """The water-solid core repulsion of a model whose water is coarser than its ice: (radius [m], force at
+    contact [N, per metre in 2D]); (0, 0) where the two spacings are equal."""
+    ph = model.water
+    if ph is None or not ph.spacing > model.spacing * (1.0 + 1e-9):
+        return 0.0, 0.0
+    radius = CORE_RADIUS * 0.5 * (ph.spacing + model.spacing)
+    force = CORE_FORCE * ph.material.density * ph.material.sound_speed ** 2 * model.spacing ** (model.dim - 1)
+    return radius, force
 
 
 #: below this determinant of A_i (1 where the kernel is whole) the renormalised gradient falls back to the sum
@@ -257,7 +289,7 @@ def fluid_momentum_kernel(f: Features):
     V = vec_type(F)
     P = sph_params_type(F)
     PR, BD, FL, WK = particles_struct(F), bodies_struct(F), fields_struct(F), work_struct(F)
-    pair = water_pair_func(F, f.water_kernel)
+    pair = water_pair_func(F, f.water_kernel, f.multires)
     wall_pressure = wall_pressure_func(F)
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)

@@ -67,7 +67,7 @@ def momentum_kernel(f: Features):
     _, pair_tensor = pair_terms(F, f.kernel_correction, f.artificial)
     contact_normal = contact_normal_func(F)
     water_acceleration = water_forces(F)
-    water_pair = water_pair_func(F, f.water_kernel)
+    water_pair = water_pair_func(F, f.water_kernel, f.multires)
     wall_pressure = wall_pressure_func(F)
     artificial, hourglass, friction_on = f.artificial, f.hourglass, f.friction
     buoyancy, water, loads = f.buoyancy, f.water, f.loads

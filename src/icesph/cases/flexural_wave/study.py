@@ -1,7 +1,7 @@
 """Studies of the flexural-gravity wave (``icesph study flexural-wave NAME``; :mod:`icesph.cases.studies`).
 
-``resolution``: the shipped 1 m tank at two, four and eight particles through the sheet, and at four with the
-water twice as coarse as the ice, with a sound speed of 40 m/s, with a fifth of the water's viscosity, without
+``resolution``: the shipped 1 m tank at two, four and eight particles through the sheet, and at four and eight
+with the water twice as coarse as the ice, with a sound speed of 40 m/s, with a fifth of the water's viscosity, without
 the density diffusion and with the ice's kernel (B-spline, h = 1.3 dx) for the water; a
 sheet of 10 mm at two particles through it on the same water as the eighth (the water's share of the error
 without the sheet's bending and mass); the 1 m tank at four and eight with three times the amplitude (3 mm);
@@ -23,7 +23,7 @@ CASE = "flexural-wave"
 
 #: (tank length [m], the ice's spacing [m], the water's over it, end time [s], other settings): three periods of
 #: each tank's mode
-RUNS = ((1.0, 0.02, 1, 5.0, ()), (1.0, 0.01, 1, 5.0, ()), (1.0, 0.005, 1, 5.0, ()), (1.0, 0.01, 2, 5.0, ()),
+RUNS = ((1.0, 0.02, 1, 5.0, ()), (1.0, 0.01, 1, 5.0, ()), (1.0, 0.005, 1, 5.0, ()), (1.0, 0.01, 2, 5.0, ()), (1.0, 0.005, 2, 5.0, ()),
         (1.0, 0.01, 1, 5.0, ("water.sound_speed=40.0",)), (1.0, 0.01, 1, 5.0, ("water.viscosity_alpha=0.02",)),
         (1.0, 0.01, 1, 5.0, ("water.diffusion=0.0",)),
         (1.0, 0.01, 1, 5.0, ('water.kernel="cubic-spline"', "water.h_over_dx=1.3")),

@@ -96,10 +96,12 @@ def load(results: Path, runs: Path, device: str = "cpu") -> Path:
          "error at 0, Timoshenko", "error at 2 l_c, Hetenyi", "error at 2 l_c, Timoshenko"], rows, csv=True)
 
 
-#: (spacing [m], line load [N/m], water depth [m]) of the water study: the static deflection does not depend
-#: on the depth, the water's pressure under the sheet does (on 0.1 m the water does not settle in the 3 s:
-#: its long waves are slower, and the centre still moves by more than its deflection)
-WATER_VARIANTS = [(0.01, 4.34, 0.2), (0.01, 8.68, 0.2), (0.01, 13.02, 0.2), (0.005, 4.34, 0.2), (0.01, 4.34, 0.4)]
+#: (spacing [m], line load [N/m], water depth [m], the water's spacing over the ice's) of the water study: the
+#: static deflection does not depend on the depth, the water's pressure under the sheet does (on 0.1 m the
+#: water does not settle in the 3 s: its long waves are slower, and the centre still moves by more than its
+#: deflection); the eighth with the water at the quarter's spacing tells the water's resolution from the ice's
+WATER_VARIANTS = [(0.01, 4.34, 0.2, 1), (0.01, 8.68, 0.2, 1), (0.01, 13.02, 0.2, 1), (0.005, 4.34, 0.2, 1),
+                  (0.01, 4.34, 0.4, 1), (0.005, 4.34, 0.2, 2)]
 
 
 def water(results: Path, runs: Path, device: str = "cpu") -> Path:
@@ -107,16 +109,17 @@ def water(results: Path, runs: Path, device: str = "cpu") -> Path:
     spacing, at each of :data:`WATER_VARIANTS`: the deflection at 0, l_c and 2 l_c of each model and the
     water's departure from the buoyancy model's."""
     rows = []
-    for dx, load_, depth in WATER_VARIANTS:
+    for dx, load_, depth, ratio in WATER_VARIANTS:
         # deeper: the same sound speed, 10 times the flow speed the shipped depth allows (the sheet at rest
         # moves the water far slower than either)
         deeper = ["water.max_flow_speed=1.98"] if depth > 0.2 else []
+        coarse = [f"water.spacing_ratio={ratio}"] if ratio != 1 else []
         cfg = load_case("floating-beam-water", [f"numerics.spacing={dx}", f"setup.line_load={load_}",
-                                                f"water.depth={depth}"] + deeper)
-        tag = "" if depth == 0.2 else f"_d{depth:g}"
+                                                f"water.depth={depth}"] + deeper + coarse)
+        tag = ("" if depth == 0.2 else f"_d{depth:g}") + ("" if ratio == 1 else f"_r{ratio}")
         res = completed_run(cfg, runs / f"dx{dx:g}_P{load_:g}{tag}", device=device)
         checks = {c.name.strip(): c for c in fb.check(res.out_dir, res.series, cfg)}
-        row = [dx, round(cfg.setup.thickness / dx), load_, depth]
+        row = [dx, round(cfg.setup.thickness / dx), ratio, load_, depth]
         for k in range(3):
             c = checks[f"buoyancy model, this spacing, at {k} l_c [m]"]
             row += [c.measured, c.reference, c.measured / c.reference - 1.0]
@@ -131,7 +134,7 @@ def water(results: Path, runs: Path, device: str = "cpu") -> Path:
         "buoyancy model at the same spacing (case floating-beam). The water's deflection is the sheet's sinking "
         "since the load came on plus the rise of the whole water level, P / (rho_w g W). The issue's bar: within "
         "2% at each point. 'centre's motion': over the last 10% of the run, a fraction of its deflection.",
-        ["dx [m]", "particles through h", "line load [N/m]", "water depth [m]", "w(0), water [m]", "w(0), buoyancy [m]", "at 0",
+        ["dx [m]", "particles through h", "water's dx / ice's", "line load [N/m]", "water depth [m]", "w(0), water [m]", "w(0), buoyancy [m]", "at 0",
          "w(l_c), water [m]", "w(l_c), buoyancy [m]", "at l_c", "w(2 l_c), water [m]", "w(2 l_c), buoyancy [m]",
          "at 2 l_c", "centre's motion", "leaks", "particles", "wall [s]"], rows)
 

@@ -252,6 +252,13 @@ def _dambreak(texts: list[str]) -> tuple[float, str, str]:
     return ratio, rows["icesph"]["front vs Koshizuka & Oka, worst"], rows["PySPH 1.0b2"]["front vs Koshizuka & Oka, worst"]
 
 
+def _coarse_water_wave(texts: list[str]) -> list[tuple[str, float]]:
+    """(H / dx, period's error) of the 1 m flexural-wave tank with the water at twice the ice's spacing and
+    nothing else changed, from docs/results/flexural_wave_resolution.md."""
+    return [(r["H / dx"], float(r["error"].rstrip("%")) / 100.0) for r in md_rows(texts[0], "L [m]")
+            if r["L [m]"] == "1" and r["water's dx / ice's"] == "2" and r["other"] == "-"]
+
+
 def _memory(texts: list[str]) -> tuple[float, float]:
     total = next(r for r in md_rows(texts[0], "") if r[""] == "total")
     return float(total["cells, float32 [B/particle]"]), float(total["list, float32 [B/particle]"])
@@ -369,6 +376,10 @@ ROWS: list[Row] = [
         "first standing mode's period under the sheet", ("docs/results/flexural-wave/check.txt",),
         check_txt("first mode's period [s]", show=lambda r: f"{r.measured:.4g} s ({pct(r.rel)})",
                   target="within 3%")),
+    Row("Flexural-gravity wave, water twice as coarse", _V + "water.md", "thin plate on water of finite depth",
+        "first mode's period, ice at H/4 and H/8", ("docs/results/flexural_wave_resolution.md",),
+        study(_coarse_water_wave, show=lambda v: ", ".join(f"H/{n}: {pct(e)}" for n, e in v), target="within 3%",
+              within=lambda v: bool(v) and all(abs(e) <= 0.03 for _, e in v))),
     Row("Moving load on floating ice", _V + "water.md", "plate on water of finite depth, its inertia in",
         "rise of the deflection at 0.5 c_min over rest", ("docs/results/moving-load/check.txt",),
         check_txt("over the deflection at rest, same run [-]",

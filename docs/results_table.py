@@ -388,6 +388,13 @@ ROWS: list[Row] = [
         "deflection at 0.5 c_min", ("docs/results/moving-load/check.txt",),
         check_txt("deflection at U = 0.50 c_min, less its shoulders' [m]", show=lambda a: f"{pct(a.rel)}",
                   target="within 5%")),
+    Row("Moving load on floating ice, ice at h/8", _V + "water.md", "plate on water of finite depth, its inertia in",
+        "deflection at 0.5 c_min; over rest; its motion (water at h/4)", ("docs/results/moving-load-fine/check.txt",),
+        check_txt("deflection at U = 0.50 c_min, less its shoulders' [m]", "over the deflection at rest, same run [-]",
+                  "deflection's motion over its window at speed [-]",
+                  show=lambda a, b, c: f"{pct(a.rel)}; {b.measured:.3f} against {b.reference:.3f} ({pct(b.rel)}); "
+                                       f"{100 * c.measured:.1f}%",
+                  target="within 5% each; motion 3% or less")),
     Row("Mutation check", _V + "mutation-check.md", "-", "physics terms broken once each",
         ("docs/results/mutations.md",), mutations()),
     Row("Speed, CPU", "benchmarks/results/README.md", "PySPH 1.0b2, side by side", "plate: PySPH's time over icesph's",

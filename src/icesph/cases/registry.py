@@ -43,6 +43,7 @@ CASES = {
     "flexural-wave": "flexural_wave",
     "moving-load": "moving_load",
     "moving-load-buoyancy": "moving_load/case_buoyancy.toml",
+    "moving-load-fine": "moving_load/case_fine.toml",
     "sloping-structure-31mpa": "sloping_structure/case_31mpa.toml",
 }
 

@@ -2,7 +2,8 @@
 
 ``speeds``: the shipped case (four particles through the sheet, water as particles) with the load at a
 quarter, a half and 0.6 of the minimum phase speed, and at half of it on the buoyancy model
-(``moving-load-buoyancy``: the same sheet and spacing); the deflection at speed under the load less its
+(``moving-load-buoyancy``: the same sheet and spacing) and with eight particles through the sheet on the
+water at the four's spacing; the deflection at speed under the load less its
 shoulders', and its ratio to the same run's at rest, against the closed forms with and without the water's
 inertia (``moving_load_speeds``). The slower loads cover less of the sheet; the fastest runs 0.6 s less, to
 stop 5 l_c from the sheet's end.
@@ -21,7 +22,7 @@ CASE = "moving-load"
 #: (U / c_min, water model, other settings): the faster load runs for less time, so that it stops 5 l_c from the
 #: sheet's end
 RUNS = ((0.25, "particles", ()), (0.5, "particles", ()), (0.6, "particles", ("time.end_time=5.4",)),
-        (0.5, "buoyancy", ()))
+        (0.5, "buoyancy", ()), (0.5, "particles", ("numerics.spacing=0.005", "water.spacing_ratio=2")))
 
 
 def _case(fraction: float, model: str, other=()):
@@ -52,7 +53,7 @@ def speeds(results: Path, runs: Path, device: str = "cpu") -> Path:
     return write_table(
         results / "moving_load_speeds.md",
         "A line load (P = 4.34 N/m over 20 mm) moving over floating ice (E = 1 MPa, h = 40 mm, l_c = 0.156 m, 0.164 m "
-        "of water under it, c_min = 1.219 m/s), four particles through the sheet: the deflection under the load "
+        "of water under it, c_min = 1.219 m/s), four particles through the sheet unless 'other' says: the deflection under the load "
         "less the mean of its deflections 4 l_c ahead and behind, averaged over the run's last 0.5 s, against the "
         "closed forms (the thin plate on water of finite depth with the water's inertia; without it, the buoyancy "
         "model's), each run against its own water model's; the case's bar is 5%. 'over rest': the deflection at "

@@ -144,3 +144,17 @@ def test_a_floe_on_water_at_rest_stays_at_its_draft(tmp_path):
     checks = {c.name: c for c in case_module("hydrostatic-tank").check(tmp_path / "run", res.series, cfg)}
     for name in ("floe's largest mean heave [m]", "bottom pressure [Pa]", "water particles through a wall or the floe [-]"):
         assert checks[name].passed, (name, checks[name])
+
+
+def test_a_run_says_where_the_coarse_water_reaches_past_the_ice():
+    # water at twice the ice's spacing reaches 2 h_w = 8 ice spacings: past a sheet four particles thick (such
+    # a floe sank 3.3% below its draft in 2D, docs/results/hydrostatic_tank_coarse_floe.md), not past one of
+    # eight; at equal spacing the note never shows
+    from icesph.water.tank import thin_ice_note
+
+    for spacing, ratio, reaches in ((0.01, 2, True), (0.005, 2, False), (0.01, 1, False)):
+        cfg = load_case("flexural-wave", [f"numerics.spacing={spacing}", f"water.spacing_ratio={ratio}"])
+        note = thin_ice_note(Simulation(cfg).model, cfg.physics.gravity)
+        assert (note is not None) == reaches, (spacing, ratio, note)
+        if reaches:
+            assert "2 h_w = 0.08 m" in note and "(0.04 m through)" in note, note

@@ -33,6 +33,7 @@ from .integration.solver import NeighborTableTooLarge
 from .io.atomic import atomic_write_json, atomic_write_text
 from .io.checkpoint import CHECKPOINT, read_checkpoint, write_checkpoint
 from .io.plots import plot_run
+from .water.tank import thin_ice_note
 from .io.snapshots import SnapshotWriter
 from .io.surfaces import SurfaceWriter
 from .io.timeseries import TimeSeriesWriter, read_timeseries
@@ -493,6 +494,9 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     verb = f"resuming at step {sim.step_count} (t = {sim.time:.6g} s)" if resume else "starting"
     log(f"icesph {__version__}: case {cfg.case.name!r}, {model.particle_count} particles "
         f"({model.solid_count} solid), dt = {dt:.4g} s, {total} steps, device {sim.device}; {verb}")
+    thin = thin_ice_note(model, cfg.physics.gravity)
+    if thin:
+        log(thin)
     if sim.graph_error:
         log(f"the step could not be captured as a CUDA graph ({sim.graph_error}); it launches kernel by kernel")
     wall0 = _time.perf_counter()

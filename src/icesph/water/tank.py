@@ -245,3 +245,36 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
     return {"water_particles": len(water), "water_spacing": dxw, "tank_particles": len(walls), "tank_layers": layers,
             "axes": horiz, "spans": [tuple(sp) for sp in spans], "up": up, "bottom": bottom, "index": index,
             "spacing": dxw}
+
+
+def thin_ice_note(model, gravity) -> str | None:
+    """A line for the run's log where the water, coarser than the ice, reaches past the ice's thinnest column
+    (2 h_w above the column's height along the up axis): such ice takes less of the water's pressure than
+    thicker ice would, so a floe sinks below its draft by a few per cent (docs/validation/water.md); else None."""
+    from ..builder import lattice_columns
+    from .buoyancy import up_axis
+
+    ph = model.water
+    if ph is None or not model.solid_count or not ph.spacing > model.spacing * (1.0 + 1e-9):
+        return None
+    up = int(np.argmax(np.abs(up_axis(gravity)[0])))
+    x0 = np.asarray(model.particle_x0.numpy(), dtype=float)[:model.solid_count]
+    dx = model.spacing
+    key = np.zeros(len(x0), dtype=np.int64)
+    for a in [a for a in range(model.dim) if a != up]:
+        which, _ = lattice_columns(np.roll(x0, -a, axis=1), dx)
+        key = key * (int(which.max()) + 1) + which
+    _, col = np.unique(key, return_inverse=True)
+    top = np.full(col.max() + 1, -np.inf)
+    bottom = np.full(col.max() + 1, np.inf)
+    np.maximum.at(top, col, x0[:, up])
+    np.minimum.at(bottom, col, x0[:, up])
+    thinnest = float(np.min(top - bottom)) + dx
+    reach = 2.0 * ph.smoothing_length
+    if reach <= thinnest * (1.0 + 1e-9):
+        return None
+    return (f"note: the water's kernel reaches 2 h_w = {reach:.4g} m, past the ice's thinnest column "
+            f"({thinnest:.4g} m through): such ice takes less of the water's pressure than thicker ice would, and "
+            f"a floe half as thick as the reach sinks below its draft by several per cent "
+            f"(docs/results/hydrostatic_tank_coarse_floe.md); water.spacing_ratio = 1 or a finer numerics.spacing "
+            f"keeps the reach within the ice")

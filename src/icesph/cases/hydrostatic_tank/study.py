@@ -3,6 +3,11 @@
 ``kernels [--set KEY=VALUE]``: the tank at rest with the water's pair kernel and smoothing length varied
 (``water.kernel``, ``water.h_over_dx``), each checked as the case is: which of them keeps a square lattice of
 water under pressure at rest (``hydrostatic_tank_kernels``).
+
+``coarse-floe``: a floe 40 mm thick laid at its draft on water at rest, with the water at the ice's spacing
+and at twice it, in 2D (the quick tank) and in 3D (the 3D tank): whether it stays at its draft where the
+water's kernel reaches past the floe's top, as the 3D cases' default spacing ratio makes it
+(``hydrostatic_tank_coarse_floe``).
 """
 
 from __future__ import annotations
@@ -38,11 +43,54 @@ def kernels(results: Path, runs: Path, device: str = "cpu", extra=()) -> Path:
         rows)
 
 
+#: (dimension, the ice's spacing [m], the water's over it) of the coarse-floe study
+FLOES = ((2, 0.01, 1), (2, 0.01, 2), (2, 0.005, 2), (3, 0.01, 2))
+FLOE_ICE = ["setup.floe_thickness=0.04",
+            'material={model = "elastic", density = 900.0, youngs_modulus = 1.0e6, poisson_ratio = 0.3}']
+
+
+def coarse_floe(results: Path, runs: Path, device: str = "cpu") -> Path:
+    from .case import QUICK
+
+    rows = []
+    for dim, dx, ratio in FLOES:
+        if dim == 2:
+            cfg = load_case(CASE, QUICK + FLOE_ICE + ["setup.floe_width=0.2", "time.snapshot_interval=0.4",
+                                                      f"numerics.spacing={dx}", f"water.spacing_ratio={ratio}"])
+        else:
+            cfg = load_case(f"{CASE}-3d", FLOE_ICE + ["setup.floe_width=0.12", "time.end_time=2.0",
+                                                      f"numerics.spacing={dx}", f"water.spacing_ratio={ratio}"])
+        res = completed_run(cfg, runs / f"{dim}d_dx{dx:g}_r{ratio}", device=device, plots=False)
+        got = {c.name: c for c in check(res.out_dir, res.series, cfg)}
+        heave = got["floe's largest mean heave [m]"]
+        speed = got["largest speed, 2nd half [m/s]"]
+        leaks = got["water particles through a wall or the floe [-]"]
+        h = cfg.setup.floe_thickness
+        hw = cfg.water.h_over_dx * dx * ratio
+        rows.append([f"{dim}D", f"{dx:g}", f"{dx * ratio:g}", f"{h / dx:.0f}", f"{2 * hw / h:.0f}",
+                     f"{heave.measured * 1e3:.3f}", f"{heave.measured / (0.9 * h):.2%}",
+                     "PASS" if heave.passed else "FAIL", f"{speed.measured:.3g}", "PASS" if speed.passed else "FAIL",
+                     f"{leaks.measured:.0f}", f"{res.summary['wall_seconds']:.0f}"])
+    return write_table(
+        results / "hydrostatic_tank_coarse_floe.md",
+        "A floe 40 mm thick (elastic, 900 kg/m^3) laid at its draft with the stress of its weight on water at rest "
+        "(the 2D quick tank, 0.4 m wide and 0.2 m deep, the floe 0.2 m wide, 3.2 s; the 3D tank, 0.24 m square "
+        "and deep, the floe 0.12 m square, 2 s), each checked as the case is: the floe's largest mean heave "
+        "against 2% of its draft, the water's largest speed over the run's second half against 1e-3 sqrt(g d), "
+        "the water inside the floe or a wall. '2 h_w / H': how far the water's kernel reaches against the floe's "
+        "thickness; above 1 it reaches past the floe's top, where there is no ice to push back.",
+        ["dim", "ice's dx [m]", "water's dx [m]", "H / dx", "2 h_w / H", "largest mean heave [mm]", "of the draft",
+         "2%", "largest speed, 2nd half [m/s]", "bound", "leaks", "wall [s]"],
+        rows)
+
+
 STUDIES = [
     Study("kernels", "the tank at rest with each pair kernel and smoothing length of the water",
           lambda p: p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                                    help="a case setting for every run"),
           lambda a: kernels(a.results, a.runs, a.device, a.set), "runs/hydrostatic-tank-kernels"),
+    Study("coarse-floe", "a floe at its draft on water at the ice's spacing and at twice it, 2D and 3D",
+          lambda p: None, lambda a: coarse_floe(a.results, a.runs, a.device), "runs/hydrostatic-tank-coarse-floe"),
 ]
 
 

@@ -89,6 +89,10 @@ def main():
         rows[key]["particle_steps_per_second"] = float(np.median(rates[key]))
         rows[key]["rounds"] = rates[key]
         rows[key]["check"] = int(sim.solver.check())
+        if rows[key]["check"]:
+            # a figure measured on an overflowed neighbour list or a blown-up run is no figure
+            raise SystemExit(f"{key[0]} ({key[1]}): the solver's check failed ({rows[key]['check']}: a negative "
+                             "value is an overflowed neighbour list); nothing written")
     threads = os.environ.get("ICESPH_THREADS", "1")
     stem = Path(args.out) if args.out else Path(__file__).parent / "results" / "phases"
     stem.parent.mkdir(parents=True, exist_ok=True)

@@ -82,3 +82,23 @@ def test_cell_slot_order_is_the_order_of_the_search_table(device):
     nl.build(wp.array(x, dtype=vec_type(wp.float64), device=device))
     got = cell_slot_order(x, radius + skin, nl._table_bits)
     assert np.array_equal(got, nl.sorted_index.numpy()[:n])
+
+
+@pytest.mark.parametrize("case,override", [
+    ("flexural-wave", ["numerics.spacing=0.005", "water.spacing_ratio=2"]),
+    ("hydrostatic-tank-3d", ["setup.floe_thickness=0.04", "setup.floe_width=0.12",
+                             'material={model = "elastic", density = 900.0, youngs_modulus = 1.0e6, poisson_ratio = 0.3}']),
+])
+def test_the_neighbour_table_holds_the_start_of_water_coarser_than_the_ice(case, override):
+    # a water particle under fine ice reaches many more ice particles than the ice's lattice estimate counts
+    # (118 under the H/8 sheet against the 96 the table had; about 800 under the 3D floe): the table holds
+    # the start's peak with the margin a run needs, and never less than the peak itself
+    from icesph.config import load_case
+    from icesph.integration.solver import NEIGHBOR_MARGIN, _water_radius
+    from icesph.run import Simulation
+
+    sim = Simulation(load_case(case, override))
+    m, nb = sim.model, sim.solver.neighbors
+    peak = NeighborList.peak_count(m.particle_x0, m.dim, m.scalar, 2.0 * m.smoothing_length, nb.skin,
+                                   water_start=m.body_end, water_radius=_water_radius(m))
+    assert nb.max_neighbors >= NEIGHBOR_MARGIN * peak, (nb.max_neighbors, peak)

@@ -181,7 +181,8 @@ def neighbor_capacity(model: Model, options: SolverOptions) -> int:
         cap = max(cap, int(math.ceil(sum(half) / 8.0) * 8))
     peak = NeighborList.peak_count(model.particle_x0, model.dim, model.scalar, 2.0 * h, skin,
                                    water_start=model.body_end, water_radius=water_radius)
-    return min(cap, int(math.ceil(NEIGHBOR_MARGIN * max(peak, 1) / 8.0) * 8))
+    # never below the start's own peak: a table that cannot hold the layout it starts from overflows at once
+    return max(min(cap, int(math.ceil(NEIGHBOR_MARGIN * max(peak, 1) / 8.0) * 8)), int(math.ceil(peak / 8.0) * 8))
 
 
 def run_features(model: Model, options: SolverOptions) -> Features:

@@ -251,7 +251,6 @@ def thin_ice_note(model, gravity) -> str | None:
     """A line for the run's log where the water, coarser than the ice, reaches past the ice's thinnest column
     (2 h_w above the column's height along the up axis): such ice takes less of the water's pressure than
     thicker ice would, so a floe sinks below its draft by a few per cent (docs/validation/water.md); else None."""
-    from ..builder import lattice_columns
     from .buoyancy import up_axis
 
     ph = model.water
@@ -260,11 +259,10 @@ def thin_ice_note(model, gravity) -> str | None:
     up = int(np.argmax(np.abs(up_axis(gravity)[0])))
     x0 = np.asarray(model.particle_x0.numpy(), dtype=float)[:model.solid_count]
     dx = model.spacing
-    key = np.zeros(len(x0), dtype=np.int64)
-    for a in [a for a in range(model.dim) if a != up]:
-        which, _ = lattice_columns(np.roll(x0, -a, axis=1), dx)
-        key = key * (int(which.max()) + 1) + which
-    _, col = np.unique(key, return_inverse=True)
+    horiz = [a for a in range(model.dim) if a != up]
+    # columns by their lattice cell across the up axis (lattice_columns' rule, on every horizontal axis)
+    _, col = np.unique(np.round(2.0 * x0[:, horiz] / dx).astype(np.int64), axis=0, return_inverse=True)
+    col = col.ravel()
     top = np.full(col.max() + 1, -np.inf)
     bottom = np.full(col.max() + 1, np.inf)
     np.maximum.at(top, col, x0[:, up])

@@ -27,23 +27,47 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 RESULTS = Path(__file__).resolve().parent / "results"
 SPEEDS = 5  # the paper's 1 to 5 kn
 
 
-def measure(case: str, steps: int, precision: str, device: str, search: str = "list") -> dict:
+def water_overrides(case: str, depth: float) -> list[str]:
+    """The case with water as particles ``depth`` [m] deep at the default spacing ratio (2 in 3D): a tank
+    0.1 m clear of the whole hull (the water needs all of it) and of the sheet's clamps, a sound speed of
+    10.5 sqrt(2 g depth) (its bound, with a margin; the ship is slower)."""
+    import math
+
+    from icesph.cases.icebreaker.case import hull_surface
+    from icesph.config import load_case
+
+    base = load_case(case, ["setup.hull_keep_length=0"])
+    s, dx = base.setup, base.numerics.spacing
+    v = hull_surface(base).vertices
+    clamp = 3 * dx
+    x = [min(float(v[:, 0].min()), 0.0) - 0.1, max(float(v[:, 0].max()), s.sheet_length + clamp) + 0.1]
+    y = 0.5 * max(s.sheet_width + 2 * clamp, float(np.ptp(v[:, 1]))) + 0.1
+    c0 = math.ceil(10.5 * math.sqrt(2.0 * 9.81 * depth))
+    return ["setup.hull_keep_length=0", 'water.model="particles"', f"water.depth={depth}",
+            f"water.tank_x=[{x[0]:.3f}, {x[1]:.3f}]", f"water.tank_y=[{-y:.3f}, {y:.3f}]", f"water.sound_speed={c0}"]
+
+
+def measure(case: str, steps: int, precision: str, device: str, search: str = "list", extra=()) -> dict:
     from icesph.config import load_case
     from icesph.memory import device_bytes
     from icesph.run import Simulation
 
-    cfg = load_case(case, [f'numerics.precision="{precision}"', f'numerics.neighbor_search="{search}"'])
+    cfg = load_case(case, [f'numerics.precision="{precision}"', f'numerics.neighbor_search="{search}"'] + list(extra))
     t0 = time.perf_counter()
     sim = Simulation(cfg, device)
     built = time.perf_counter() - t0
     row = {"case": case, "precision": precision, "search": search, "particles": sim.model.particle_count,
            "solid": int(sim.model.solid_count) if hasattr(sim.model, "solid_count") else None,
            "dt": sim.dt, "steps_per_run": int(round(cfg.time.end_time / sim.dt)), "end_time": cfg.time.end_time,
-           "build_seconds": built}
+           "build_seconds": built, "water": int(sim.model.water_count),
+           "tank": int(sim.tank["tank_particles"]) if sim.tank else 0}
+    row["bodies"] = row["particles"] - (row["solid"] or 0) - row["water"] - row["tank"]
     if steps:
         sim.advance(3)  # compile and warm up
         t0 = time.perf_counter()
@@ -84,8 +108,14 @@ def main(argv=None) -> int:
     p.add_argument("--full", action="store_true", help="also build the full cases (no steps) and project them")
     p.add_argument("--search", choices=("list", "cells"), default="list",
                    help="numerics.neighbor_search of every run (cells: no neighbour table)")
-    p.add_argument("--out", help="output stem (default benchmarks/results/icebreaker, icebreaker_cells with --search cells)")
+    p.add_argument("--water", type=float, metavar="DEPTH",
+                   help="measure each case dry and with water as particles this deep [m], side by side "
+                        "(writes icebreaker_water.{md,json})")
+    p.add_argument("--out", help="output stem (default benchmarks/results/icebreaker, icebreaker_cells with --search "
+                                 "cells, icebreaker_water with --water)")
     args = p.parse_args(argv)
+    if args.water is not None:
+        return water_table(args, argv)
     args.out = args.out or str(RESULTS / ("icebreaker_cells" if args.search == "cells" else "icebreaker"))
 
     rows = [measure(case, args.steps, prec, args.device, args.search) for case in args.cases for prec in args.precisions]
@@ -126,6 +156,52 @@ def main(argv=None) -> int:
                              f"{r['device_bytes'] / 1e9:.2f} | {roof['traffic']}, rebuild {roof['rebuild']} | "
                              f"{hours(ps / roof['h100'])} | {hours(SPEEDS * ps / roof['h100'])} | "
                              f"{hours(ps / roof['h200'])} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+def water_table(args, argv) -> int:
+    """What water as particles adds to each case: particles by phase, time step, step time and memory, the
+    case dry and wet built and timed one after the other in this invocation."""
+    rows = []
+    for case in args.cases:
+        wet = water_overrides(case, args.water)
+        for prec in args.precisions:
+            dry = measure(case, args.steps, prec, args.device, args.search)
+            water = measure(case, args.steps, prec, args.device, args.search, wet)
+            rows.append({"case": case, "precision": prec, "dry": dry, "water": water, "overrides": wet})
+    out = Path(args.out or RESULTS / "icebreaker_water")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps({"depth": args.water, "rows": rows}, indent=2))
+    threads = os.environ.get("ICESPH_THREADS", "the machine's (2 here)")
+    lines = [f"Produced by `python benchmarks/icebreaker.py {' '.join(sys.argv[1:] if argv is None else argv)}` on "
+             f"{args.device}, ICESPH_THREADS = {threads}.", "",
+             f"What water as particles adds to the reduced icebreakers: each case as shipped (dry: buoyancy, Eq. 11) "
+             f"and with water {args.water:g} m deep at the default spacing ratio (2: the water's spacing twice the "
+             "ice's, h_w = 2 dx_w), built and timed one after the other, three warm-up steps and then the timed "
+             "steps from t = 0. With water the whole hull carries particles (the dry case keeps its first 3 m) and "
+             "the hull is as thick as the water's kernel reaches (8 layers for 3); the tank's walls, at the water's "
+             "spacing, clear the hull and the sheet's clamps by 0.1 m. Bodies: the hull and the clamps. Bytes: "
+             "every device array of the run (:mod:`icesph.memory`).", "",
+             "| case | precision | water | ice | bodies | tank walls | water particles | all | dt [s] | "
+             "wall a step [s] | particle-steps/s | bytes per particle | memory [GB] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        for label in ("dry", "water"):
+            m = r[label]
+            lines.append(f"| {r['case']} | {r['precision']} | {'buoyancy' if label == 'dry' else 'particles'} | "
+                         f"{m['solid']} | {m['bodies']} | {m['tank']} | {m['water']} | {m['particles']} | "
+                         f"{m['dt']:.4g} | {m['wall_seconds'] / m['steps']:.3g} | "
+                         f"{m['particle_steps_per_second']:.3g} | {m['bytes_per_particle']:.0f} | "
+                         f"{m['device_bytes'] / 1e9:.2f} |")
+    lines += ["", "| case | precision | particles, water over dry | step time, water over dry | memory, water over dry |",
+              "|---|---|---|---|---|"]
+    for r in rows:
+        d, w = r["dry"], r["water"]
+        lines.append(f"| {r['case']} | {r['precision']} | {w['particles'] / d['particles']:.2f} | "
+                     f"{(w['wall_seconds'] / w['steps']) / (d['wall_seconds'] / d['steps']):.1f} | "
+                     f"{w['device_bytes'] / d['device_bytes']:.1f} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

@@ -62,6 +62,8 @@ def test_quick_icebreaker_breaks_ice_at_the_bow(tmp_path):
     (["setup.sheet_width=0.9"], r"setup.sheet_width = 0.9: expected wider than the hull's beam"),
     (["setup.ship.draft=0.03", "setup.ship.panel_size=0.01"], r"setup.ship.draft = 0.03: the hull does not reach below the ice"),
     (["setup.ship.bow_length=9.0"], r"setup.ship.bow_length = 9.0: expected less than"),
+    (['water.model="particles"', "water.depth=0.5", "water.tank_x=[-6.0, 1.0]", "water.tank_y=[-0.8, 0.8]",
+      "water.sound_speed=40.0"], r"setup.hull_keep_length = 0.5: expected 0 with water as particles"),
 ])
 def test_bad_icebreaker_inputs_are_refused_before_any_work(override, match):
     with pytest.raises(CaseError, match=match):
@@ -385,3 +387,15 @@ def test_breaking_measures_a_made_up_channel_and_pieces_exactly(tmp_path):
     assert b["submerged"] == nz * (10 * 10 + 6 * 6)
     assert b["at_bilge"] == nz * 6 * 6
     assert b["thrown"] == nz
+
+
+def test_the_hull_in_water_is_as_thick_as_the_water_s_kernel_reaches():
+    # the ice needs three layers of hull; water as particles at twice the ice's spacing, h_w = 2 dx_w, reaches
+    # 2 h_w = 8 ice spacings into it, and a thinner wall would leave the water beside it short of support
+    from icesph.water.tank import body_layers
+
+    water = ['water.model="particles"', "water.depth=0.5", "water.tank_x=[-6.0, 5.0]", "water.tank_y=[-1.5, 1.5]",
+             "water.sound_speed=40.0"]
+    assert body_layers(load_case("icebreaker-reduced"), 3) == 3
+    assert body_layers(load_case("icebreaker-reduced", water), 3) == 8
+    assert body_layers(load_case("icebreaker-reduced", water + ["water.spacing_ratio=1"]), 3) == 4

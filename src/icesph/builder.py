@@ -88,6 +88,11 @@ class ModelBuilder:
         #: each body's particle spacing [m] (the builder's, unless the body is laid at another: the tank's walls at
         #: the water's)
         self._body_spacing: list[float] = []
+        #: each body's shape (anything with ``depth(x, dim)``, positive inside) and the depth of its shell of
+        #: particles below its surface [m], where the case gave them (None: not given): the water is not laid
+        #: inside a shape, and a shell thinner than the water's kernel reach is an error (:mod:`icesph.water.tank`)
+        self.body_shapes: list = []
+        self.body_thickness: list[float | None] = []
         self.bodies: list[Body] = []
         self._loads: list[tuple[np.ndarray, np.ndarray]] = []
         #: body name -> (vertices, faces) of the bodies that have a triangle surface (for the output)
@@ -119,12 +124,16 @@ class ModelBuilder:
         return slice(start, start + len(positions))
 
     def add_body(self, body: Body, positions: np.ndarray, normals: np.ndarray | None = None,
-                 surface: tuple[np.ndarray, np.ndarray] | None = None, spacing: float | None = None) -> int:
+                 surface: tuple[np.ndarray, np.ndarray] | None = None, spacing: float | None = None,
+                 shape=None, thickness: float | None = None) -> int:
         """Add a wall or rigid body made of the dummy particles at ``positions``; returns its index.
         ``normals``: outward unit surface normals at them (:func:`icesph.bodies.shape_normals`), required for
         a dummy body with unilateral (frictionless or Coulomb) contact; ``surface``: its triangle surface
         (vertices, faces), written beside the snapshots (:mod:`icesph.io.surfaces`); ``spacing``: the lattice
-        spacing its particles are laid at [m] (default the builder's), which gives them their volume."""
+        spacing its particles are laid at [m] (default the builder's), which gives them their volume;
+        ``shape``: what its particles fill (:mod:`icesph.bodies.shapes`), with ``thickness`` the depth of the
+        shell of particles below its surface [m] (``layers * spacing`` of :func:`~icesph.bodies.shape_particles`):
+        the water tank lays no water inside the shape and checks the shell against the water's kernel."""
         index = len(self.bodies)
         positions = np.asarray(positions, dtype=float).reshape(-1, 3)
         if len(positions) == 0:
@@ -144,6 +153,8 @@ class ModelBuilder:
         self._dummy.append(positions)
         self._dummy_body.append(np.full(len(positions), index, dtype=np.int32))
         self._body_spacing.append(float(spacing or self.spacing))
+        self.body_shapes.append(shape)
+        self.body_thickness.append(None if thickness is None else float(thickness))
         return index
 
     def add_load(self, selection: np.ndarray, force, window: tuple[float, float], ramp: float = 0.0) -> None:

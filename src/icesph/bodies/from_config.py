@@ -42,4 +42,5 @@ def add_bodies(builder, bodies) -> None:
         body = Body(name=b.name, velocity=tuple(b.velocity), motion=tuple(tuple(r) for r in b.motion),
                     contact=b.contact, friction_coefficient=b.friction_coefficient, moment_reference=reference)
         surface = (shape.vertices, shape.faces) if isinstance(shape, TriangleMesh) else None
-        builder.add_body(body, x, shape_normals(shape, x, builder.spacing, builder.dim), surface)
+        builder.add_body(body, x, shape_normals(shape, x, builder.spacing, builder.dim), surface, shape=shape,
+                         thickness=b.layers * builder.spacing)

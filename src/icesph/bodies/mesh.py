@@ -116,7 +116,9 @@ def _sdf_kernel():
     ):
         i = wp.tid()
         p = points[i]
-        q = wp.mesh_query_point_sign_normal(mesh, p, max_dist)
+        # the sign by the mesh's winding number: the closest face's normal (mesh_query_point_sign_normal)
+        # called points several centimetres outside a hull's stem and flare inside
+        q = wp.mesh_query_point_sign_winding_number(mesh, p, max_dist, 2.0, 0.5)
         if not q.result:
             depth[i] = -1.0e30  # farther than max_dist from the surface, inside or out
             return
@@ -160,6 +162,7 @@ class TriangleMesh:
             self._wp["mesh"] = wp.Mesh(
                 points=wp.array(self.vertices.astype(np.float32), dtype=wp.vec3, device="cpu"),
                 indices=wp.array(self.faces.ravel(), dtype=wp.int32, device="cpu"),
+                support_winding_number=True,
             )
         return self._wp["mesh"]
 

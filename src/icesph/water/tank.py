@@ -8,7 +8,8 @@ its inner walls along x (and y in 3D), its bottom ``depth`` below the level and 
   of the water's lattice (spacing ``dx_w``) runs from the bottom up to the level, or up to the bottom of the
   ice above it, with a whole number of cells whose height is stretched to fit (by under half a cell over the
   column), so that the water touches the bottom and the ice without a gap and the floating ice rests on it
-  at its draft; lattice points within half the two spacings of a body particle are left out;
+  at its draft; lattice points within half the two spacings of a body particle, or inside a body's shape
+  (a hull or a structure: a shell of particles round an empty inside), are left out;
 * gives each water particle the hydrostatic density of the linear equation of state,
   :math:`\rho = \rho_0 + \rho_0 g\,(z_w - z)/c_0^2` (:func:`hydrostatic_density`): the pressure is
   :math:`\rho_0 g` times the depth, under the ice too, since floating ice weighs as much as the water it
@@ -17,7 +18,8 @@ its inner walls along x (and y in 3D), its bottom ``depth`` below the level and 
   water's kernel support (``ceil(2 h_w / dx_w)`` layers), with frictionless contact for the ice.
 
 Bad input stops here with one line naming the key, before any step: water that overlaps the ice or a body,
-a body or the ice below the bottom or outside the walls.
+a body or the ice below the bottom or outside the walls, a body's shell thinner than the water's kernel
+reach (``bodies.k.layers``).
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from scipy.spatial import cKDTree
 from ..errors import CaseError
 from ..state import Body
 
-__all__ = ["add_water_tank", "hydrostatic_density", "fluid_options", "fluid_material", "TANK"]
+__all__ = ["add_water_tank", "body_layers", "hydrostatic_density", "fluid_options", "fluid_material", "TANK"]
 
 #: the name of the tank's walls among the bodies
 TANK = "tank"
@@ -64,6 +66,17 @@ def fluid_options(w):
 def _axes(dim: int) -> tuple[list[int], int]:
     """The horizontal axes and the vertical one (2D: x | y; 3D: x, y | z)."""
     return ([0], 1) if dim == 2 else ([0, 1], 2)
+
+
+def body_layers(cfg, layers: int) -> int:
+    """The layers of a body a case lays itself (a hull, a structure): ``layers``, or as many as the water's
+    kernel reaches into it (``ceil(2 h_w / dx)``) where the water is simulated, so that the water next to the
+    body has its whole support (the generalised wall condition; :func:`add_water_tank` checks it)."""
+    w = cfg.water
+    if w is None or w.model != "particles":
+        return layers
+    dx, dim = cfg.numerics.spacing, cfg.case.dimension
+    return max(layers, int(math.ceil(2.0 * w.h_over_dx * w.spacing(dx, dim) / dx - 1e-9)))
 
 
 def _tank_walls(w, dx: float, dim: int, layers: int) -> tuple[np.ndarray, np.ndarray]:
@@ -208,6 +221,12 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
         heights = np.full(len(water), dxw)
     else:
         water, heights = _fill(w, dxw, dim, ice, dx)
+        # no water inside a body (a hull or a structure is a shell of particles round an empty inside)
+        inside = np.zeros(len(water), dtype=bool)
+        for shape in builder.body_shapes:
+            if shape is not None and len(water):
+                inside |= np.asarray(shape.depth(water, dim)) > 0.0
+        water, heights = water[~inside], heights[~inside]
     solids = np.concatenate([ice, bodies]) if len(bodies) else ice
     gap = 0.45 * (dx + dxw)
     clear = _clear_of(water, solids, gap)
@@ -239,6 +258,12 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
             need = int(math.ceil(2.0 * hw / dx - 1e-9))
             raise CaseError(f"bodies.{k}.layers = {b.layers!r}: the water's kernel reaches 2 h_w = {2.0 * hw:.4g} m into a "
                             f"body; expected at least {need} layers of {dx:g} m")
+
+    named = {b.name for b in cfg.bodies}
+    for body, depth in zip(builder.bodies, builder.body_thickness):
+        if depth is not None and body.name not in named and depth < 2.0 * hw - 1e-9 * dx:
+            raise CaseError(f"setup: the body {body.name!r} is a shell {depth:.4g} m deep; the water's kernel reaches "
+                            f"2 h_w = {2.0 * hw:.4g} m into it (the case lays too few layers for its water)")
 
     walls, normals = _tank_walls(w, dxw, dim, layers)
     index = builder.add_body(Body(name=TANK), walls, normals, spacing=dxw)

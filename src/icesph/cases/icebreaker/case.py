@@ -41,6 +41,7 @@ from ...materials import material_from_config
 from ...state import Body
 from ...water import characteristic_length
 from ...water.buoyancy import up_axis
+from ...water.tank import body_layers
 from ..common import CaseBuild, CheckResult, ForceZone
 from ..level_ice import SheetPieces, add_floating_sheet, floating_case
 from .ship import MeshHull, describe, hull_frame_mesh, ship_for_ice
@@ -135,13 +136,17 @@ def build(cfg, builder) -> CaseBuild:
     sheet = add_floating_sheet(
         builder, lo=(0.0, -0.5 * s.sheet_width), hi=(s.sheet_length, 0.5 * s.sheet_width), thickness=s.thickness,
         level=w.level, ice_density=m.density, water_density=w.density, gravity=g, poisson_ratio=m.poisson_ratio,
-        clamped=tuple(s.clamped_edges), key="setup")
+        clamped=tuple(s.clamped_edges), key="setup", water_particles=w.model == "particles")
     if s.ship.draft <= w.level - sheet.bottom:
         raise CaseError(f"setup.ship.draft = {s.ship.draft!r}: the hull does not reach below the ice "
                         f"({w.level - sheet.bottom:.4g} m under the water), so it meets only its edge")
+    if w.model == "particles" and s.hull_keep_length > 0:
+        raise CaseError(f"setup.hull_keep_length = {s.hull_keep_length!r}: expected 0 with water as particles "
+                        f"(the water is laid round the whole hull, so the whole hull must be its wall)")
     x0 = _ship_x0(s)
     mesh = hull_surface(cfg)
-    pts = shape_particles(mesh, dx, 3, 3)
+    layers = body_layers(cfg, 3)  # three for the ice; with water as particles, its kernel's reach
+    pts = shape_particles(mesh, dx, 3, layers)
     keep = pts[:, 2] < w.level + s.hull_top_margin
     if s.hull_keep_length > 0:
         keep &= pts[:, 0] > -s.start_gap - s.hull_keep_length
@@ -156,9 +161,12 @@ def build(cfg, builder) -> CaseBuild:
     body = Body(name="ship", velocity=(s.speed, 0.0, 0.0), contact="coulomb" if s.friction_coefficient > 0 else
                 "frictionless", friction_coefficient=s.friction_coefficient,
                 moment_reference=(x0, 0.0, w.level))  # midship on the centreline, at the waterline
-    builder.add_body(body, pts, shape_normals(mesh, pts, dx, 3), (mesh.vertices, mesh.faces))
+    builder.add_body(body, pts, shape_normals(mesh, pts, dx, 3), (mesh.vertices, mesh.faces), shape=mesh,
+                     thickness=layers * dx)
     monitor = SheetPieces(sheet.positions, dx, sheet.lo, sheet.counts, material_from_config(m).softened_strain,
                           anchor=_anchor(cfg, sheet.counts), solid_count=len(sheet.positions), min_piece=sheet.counts[-1] ** 2)
+    if w.model == "particles":  # the water's own free surface: no dry top to keep
+        return CaseBuild(monitors=[monitor], force_zones=hull_zones(cfg))
     # the intact sheet keeps its dry top, updated every 5 ms of simulated time (as the sloping cases)
     return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005,
                      force_zones=hull_zones(cfg))

@@ -59,6 +59,7 @@ from ...materials import material_from_config
 from ...state import Body
 from ...water import characteristic_length, floating_draft, hydrostatic_stress
 from ...water.buoyancy import up_axis
+from ...water.tank import body_layers
 from ..common import CaseBuild, CheckResult, Monitor
 from ..level_ice import floating_case
 
@@ -201,7 +202,8 @@ def build(cfg, builder) -> CaseBuild:
             f"must reach above the ice's top ({top - w.level:.4g} m) and below its bottom ({w.level - bottom:.4g} m)"
         )
     x = lattice_box([geo["x_edge"], bottom, 0.0], [geo["x_end"], top, 0.0], dx, 2)
-    stress = hydrostatic_stress(x[:, 1], top, w.level, m.density, w.density, g, 2, m.poisson_ratio)
+    carried = 0.0 if w.model == "particles" else w.density  # simulated water carries the sheet by its pressure
+    stress = hydrostatic_stress(x[:, 1], top, w.level, m.density, carried, g, 2, m.poisson_ratio)
     builder.add_solid(x, stress=stress)
     ncl = max(3, int(round(s.clamp_length / dx)))
     clamp = lattice_box([geo["x_end"], bottom, 0.0], [geo["x_end"] + ncl * dx, top, 0.0], dx, 2)
@@ -212,18 +214,22 @@ def build(cfg, builder) -> CaseBuild:
     x_lo, x_hi = -s.structure_depth / tan_a, s.structure_height / tan_a
     zl, zh = w.level - s.structure_depth, w.level + s.structure_height
     poly = Polygon(((x_lo, zl), (x_hi, zh), (x_hi - s.structure_width, zh), (x_lo - s.structure_width, zl)))
-    pts = shape_particles(poly, dx, 2, 3)
+    layers = body_layers(cfg, 3)  # three for the ice; with water as particles, its kernel's reach
+    pts = shape_particles(poly, dx, 2, layers)
     motion = (((0.0, 0.0, 0.0, 0.0), (s.ramp_time, s.speed, 0.0, 0.0)) if s.ramp_time > 0
               else ((0.0, s.speed, 0.0, 0.0),))
     mu = s.friction_coefficient
     builder.add_body(Body(name="structure", motion=motion, contact="coulomb" if mu > 0 else "frictionless",
-                          friction_coefficient=mu), pts, shape_normals(poly, pts, dx, 2))
+                          friction_coefficient=mu), pts, shape_normals(poly, pts, dx, 2), shape=poly,
+                     thickness=layers * dx)
     mat = material_from_config(m)
     monitor = BreakingMonitor(x, dx, geo["x_edge"], bottom, geo["nx"], geo["ny"], mat.softened_strain)
     # the mask follows the sheet every 5 ms of simulated time: 1/40 of the time the structure takes to advance
     # a spacing (dx / V = 0.22 s) and 1/75 of the heave period of a broken piece (2 pi sqrt(rho_i H /
     # (rho_w g)) = 0.38 s), the time it takes a flooded piece to respond; it was the output interval (also
     # 5 ms), so the shipped runs are unchanged, but now time.output_interval no longer changes the physics
+    if w.model == "particles":  # the water's own free surface: no dry top to keep
+        return CaseBuild(monitors=[monitor])
     return CaseBuild(monitors=[monitor], dry_top=monitor.sheet_mask, dry_top_interval=0.005)
 
 

@@ -33,6 +33,31 @@ def test_shapes_fill_their_area_and_keep_a_shell(shape, area):
     assert np.all(shape.depth(shell, 2) < 3 * dx) and np.all(shape.depth(full, 2) > 0)
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_shell_for_the_water_fills_its_depth_with_coarse_layers(dim):
+    # three layers at the ice's spacing, deepened to the water's reach 2 h_w = 0.16 m by layers at the water's
+    # spacing (0.04 m, twice the ice's): the shell reaches the whole depth 0.06 + 3 x 0.04 = 0.18 m and no deeper,
+    # its volume (each particle's spacing^dim) is the box's less its core beyond that depth to within the
+    # coarse band's ragged faces (half a coarse cell on each), and the two bands share no point
+    from icesph.bodies import shell_particles
+
+    dx, dxw, reach = 0.02, 0.04, 0.16
+    size = np.array([1.0, 0.6, 0.4][:dim])
+    box = Box((0.0, 0.0, 0.0), tuple(size) + (0.0,) * (3 - dim))
+    x, sp, depth = shell_particles(box, dx, dim, 3, reach, dxw)
+    assert depth == pytest.approx(0.18) and np.all(box.depth(x, dim) < depth)
+    assert set(np.unique(sp)) == {dx, dxw} and np.all(box.depth(x[sp == dx], dim) < 3 * dx)
+    assert np.all(box.depth(x[sp == dxw], dim) >= 3 * dx - 1e-12)
+    volume = np.sum(sp**dim)
+    exact = np.prod(size) - np.prod(size - 2 * depth)
+    faces = 2 * sum(np.prod(np.delete(size - 2 * d, k)) for d in (3 * dx, depth) for k in range(dim))
+    assert abs(volume - exact) <= 0.5 * dxw * faces, (volume, exact)
+    assert abs(volume - exact) < 0.25 * exact  # (a coarse particle given the fine volume: 1/8 of the band's)
+    # without water the shell is the ice's three layers alone
+    x0, sp0, depth0 = shell_particles(box, dx, dim, 3)
+    assert depth0 == pytest.approx(3 * dx) and len(x0) == len(shape_particles(box, dx, dim, 3)) and np.all(sp0 == dx)
+
+
 def test_motion_history_moves_the_body_exactly():
     # A body following v(t) = ramp to -V over t_r then hold: its particles must sit at x0 + u(t) with
     # u = -V (t - t_r / 2) after the ramp (the mid-step velocity integrates a linear ramp exactly).

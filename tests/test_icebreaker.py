@@ -389,13 +389,14 @@ def test_breaking_measures_a_made_up_channel_and_pieces_exactly(tmp_path):
     assert b["thrown"] == nz
 
 
-def test_the_hull_in_water_is_as_thick_as_the_water_s_kernel_reaches():
+
+def test_the_hull_in_water_is_as_deep_as_the_water_s_kernel_reaches():
     # the ice needs three layers of hull; water as particles at twice the ice's spacing, h_w = 2 dx_w, reaches
     # 2 h_w = 8 ice spacings into it, and a thinner wall would leave the water beside it short of support
-    from icesph.water.tank import body_layers
+    from icesph.water.tank import water_reach
 
     water = ['water.model="particles"', "water.depth=0.5", "water.tank_x=[-6.0, 5.0]", "water.tank_y=[-1.5, 1.5]",
              "water.sound_speed=40.0"]
-    assert body_layers(load_case("icebreaker-reduced"), 3) == 3
-    assert body_layers(load_case("icebreaker-reduced", water), 3) == 8
-    assert body_layers(load_case("icebreaker-reduced", water + ["water.spacing_ratio=1"]), 3) == 4
+    assert water_reach(load_case("icebreaker-reduced")) == (0.0, None)
+    assert water_reach(load_case("icebreaker-reduced", water)) == pytest.approx((0.16, 0.04))
+    assert water_reach(load_case("icebreaker-reduced", water + ["water.spacing_ratio=1"])) == pytest.approx((0.08, 0.02))

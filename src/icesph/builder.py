@@ -85,9 +85,9 @@ class ModelBuilder:
         self._dummy: list[np.ndarray] = []
         self._dummy_body: list[np.ndarray] = []
         self._normals: list[np.ndarray] = []
-        #: each body's particle spacing [m] (the builder's, unless the body is laid at another: the tank's walls at
-        #: the water's)
-        self._body_spacing: list[float] = []
+        #: each body's particle spacings (k,) [m] (the builder's, unless the body is laid at another: the tank's
+        #: walls and a hull's deep layers at the water's)
+        self._body_spacing: list[np.ndarray] = []
         #: each body's shape (anything with ``depth(x, dim)``, positive inside) and the depth of its shell of
         #: particles below its surface [m], where the case gave them (None: not given): the water is not laid
         #: inside a shape, and a shell thinner than the water's kernel reach is an error (:mod:`icesph.water.tank`)
@@ -124,13 +124,14 @@ class ModelBuilder:
         return slice(start, start + len(positions))
 
     def add_body(self, body: Body, positions: np.ndarray, normals: np.ndarray | None = None,
-                 surface: tuple[np.ndarray, np.ndarray] | None = None, spacing: float | None = None,
+                 surface: tuple[np.ndarray, np.ndarray] | None = None, spacing: float | np.ndarray | None = None,
                  shape=None, thickness: float | None = None) -> int:
         """Add a wall or rigid body made of the dummy particles at ``positions``; returns its index.
         ``normals``: outward unit surface normals at them (:func:`icesph.bodies.shape_normals`), required for
         a dummy body with unilateral (frictionless or Coulomb) contact; ``surface``: its triangle surface
         (vertices, faces), written beside the snapshots (:mod:`icesph.io.surfaces`); ``spacing``: the lattice
-        spacing its particles are laid at [m] (default the builder's), which gives them their volume;
+        spacing its particles are laid at [m] (default the builder's), which gives them their volume, or each
+        particle's (k,) (a shell whose deep layers are at the water's spacing: :func:`~icesph.bodies.shell_particles`);
         ``shape``: what its particles fill (:mod:`icesph.bodies.shapes`), with ``thickness`` the depth of the
         shell of particles below its surface [m] (``layers * spacing`` of :func:`~icesph.bodies.shape_particles`):
         the water tank lays no water inside the shape and checks the shell against the water's kernel."""
@@ -152,7 +153,10 @@ class ModelBuilder:
         self.bodies.append(body)
         self._dummy.append(positions)
         self._dummy_body.append(np.full(len(positions), index, dtype=np.int32))
-        self._body_spacing.append(float(spacing or self.spacing))
+        sp = np.broadcast_to(np.asarray(self.spacing if spacing is None else spacing, dtype=float), (len(positions),))
+        if not np.all(sp > 0):
+            raise ValueError(f"body {body.name!r}: particle spacings must be > 0")
+        self._body_spacing.append(sp.copy())
         self.body_shapes.append(shape)
         self.body_thickness.append(None if thickness is None else float(thickness))
         return index

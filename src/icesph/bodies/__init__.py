@@ -10,7 +10,8 @@ from .._lazy import lazy_exports
 
 #: the names of the package by the module that defines them
 _EXPORTS = {"Box": "shapes", "Disc": "shapes", "Polygon": "shapes", "shape_particles": "shapes",
-            "shape_normals": "shapes", "TriangleMesh": "mesh", "load_mesh": "mesh", "body_motion_kernel": "motion",
+            "shell_particles": "shapes", "shape_normals": "shapes", "TriangleMesh": "mesh", "load_mesh": "mesh",
+            "body_motion_kernel": "motion",
             "shape_from_config": "from_config", "add_bodies": "from_config"}
 
 __all__ = list(_EXPORTS)

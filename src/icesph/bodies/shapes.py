@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shape_normals", "plane_axes"]
+__all__ = ["Box", "Disc", "Polygon", "shape_particles", "shell_particles", "shape_normals", "plane_axes"]
 
 
 def plane_axes(axis: str, dim: int) -> tuple[int, int, int]:
@@ -148,6 +148,38 @@ def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
     disc, lattice points for the other shapes."""
     if isinstance(shape, Disc):
         return _rings(shape, spacing, dim, layers)
+    return _lattice_band(shape, spacing, dim, 0.0, layers * spacing)
+
+
+def shell_particles(shape, spacing: float, dim: int, layers: int, reach: float = 0.0,
+                    coarse_spacing: float | None = None) -> tuple[np.ndarray, np.ndarray, float]:
+    """A body's shell for the ice and the water: ``layers`` at ``spacing`` (the ice's support), deepened to at
+    least ``reach`` [m] (the water's, 2 h_w) by lattice points at ``coarse_spacing`` (the water's spacing;
+    default ``spacing``) whose depth below the surface is from ``layers * spacing`` on. The ice never
+    reaches the coarse part, and the water's kernel sums take each particle's own volume, so a hull as deep
+    as the water reaches costs a few coarse layers, not ``reach / spacing`` fine ones. Returns the positions
+    (k, 3), each particle's spacing (k,) [m] (its volume is spacing^dim) and the shell's depth [m]. A disc
+    keeps its rings at ``spacing`` all the way down."""
+    fine = layers * spacing
+    if reach <= fine + 1e-9 * spacing:
+        x = shape_particles(shape, spacing, dim, layers)
+        return x, np.full(len(x), float(spacing)), fine
+    coarse = float(coarse_spacing or spacing)
+    if isinstance(shape, Disc):
+        n = int(np.ceil(reach / spacing - 1e-9))
+        x = _rings(shape, spacing, dim, n)
+        return x, np.full(len(x), float(spacing)), n * spacing
+    depth = fine + int(np.ceil((reach - fine) / coarse - 1e-9)) * coarse
+    x = _lattice_band(shape, spacing, dim, 0.0, fine)
+    xc = _lattice_band(shape, coarse, dim, fine, depth)
+    return (np.concatenate([x, xc]), np.concatenate([np.full(len(x), float(spacing)), np.full(len(xc), coarse)]),
+            depth)
+
+
+def _lattice_band(shape, spacing: float, dim: int, d_lo: float, d_hi: float) -> np.ndarray:
+    """The lattice points ``(k + 1/2) spacing`` inside ``shape`` whose depth below its surface is in
+    (0, d_hi) for ``d_lo = 0`` (a point on the surface is not inside), else in [d_lo, d_hi): bands that meet
+    at ``d_lo`` share no point and leave none out."""
     from ..builder import check_count
 
     lo, hi = shape.bounds(dim)
@@ -159,10 +191,10 @@ def shape_particles(shape, spacing: float, dim: int, layers: int) -> np.ndarray:
     grid = np.meshgrid(*axes, indexing="ij")
     x = np.stack([g.ravel() for g in grid], axis=1)
     if hasattr(shape, "signed_depth"):  # a mesh: ask for the sign only near the surface
-        depth = shape.signed_depth(x, (layers + 1) * spacing)[0]
+        depth = shape.signed_depth(x, d_hi + spacing)[0]
     else:
         depth = shape.depth(x, dim)
-    keep = (depth > 0.0) & (depth < layers * spacing)
+    keep = ((depth > 0.0) if d_lo == 0.0 else (depth >= d_lo)) & (depth < d_hi)
     return x[keep]
 
 

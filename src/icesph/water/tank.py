@@ -32,7 +32,7 @@ from scipy.spatial import cKDTree
 from ..errors import CaseError
 from ..state import Body
 
-__all__ = ["add_water_tank", "body_layers", "hydrostatic_density", "fluid_options", "fluid_material", "TANK"]
+__all__ = ["add_water_tank", "water_reach", "hydrostatic_density", "fluid_options", "fluid_material", "TANK"]
 
 #: the name of the tank's walls among the bodies
 TANK = "tank"
@@ -68,15 +68,16 @@ def _axes(dim: int) -> tuple[list[int], int]:
     return ([0], 1) if dim == 2 else ([0, 1], 2)
 
 
-def body_layers(cfg, layers: int) -> int:
-    """The layers of a body a case lays itself (a hull, a structure): ``layers``, or as many as the water's
-    kernel reaches into it (``ceil(2 h_w / dx)``) where the water is simulated, so that the water next to the
-    body has its whole support (the generalised wall condition; :func:`add_water_tank` checks it)."""
+def water_reach(cfg) -> tuple[float, float | None]:
+    """How deep the water's kernel reaches into a body, 2 h_w [m], and the water's spacing [m], for a body a
+    case lays itself (a hull, a structure: :func:`icesph.bodies.shell_particles` deepens its shell to it, so
+    that the water beside the body has its whole support under the generalised wall condition;
+    :func:`add_water_tank` checks it); (0, None) where the water is not simulated."""
     w = cfg.water
     if w is None or w.model != "particles":
-        return layers
-    dx, dim = cfg.numerics.spacing, cfg.case.dimension
-    return max(layers, int(math.ceil(2.0 * w.h_over_dx * w.spacing(dx, dim) / dx - 1e-9)))
+        return 0.0, None
+    dxw = w.spacing(cfg.numerics.spacing, cfg.case.dimension)
+    return 2.0 * w.h_over_dx * dxw, dxw
 
 
 def _tank_walls(w, dx: float, dim: int, layers: int) -> tuple[np.ndarray, np.ndarray]:

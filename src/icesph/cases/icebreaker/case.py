@@ -35,13 +35,13 @@ from pathlib import Path
 import numpy as np
 
 from ...analysis import block_average
-from ...bodies import TriangleMesh, shape_normals, shape_particles
+from ...bodies import TriangleMesh, shape_normals, shell_particles
 from ...errors import CaseError
 from ...materials import material_from_config
 from ...state import Body
 from ...water import characteristic_length
 from ...water.buoyancy import up_axis
-from ...water.tank import body_layers
+from ...water.tank import water_reach
 from ..common import CaseBuild, CheckResult, ForceZone
 from ..level_ice import SheetPieces, add_floating_sheet, floating_case
 from .ship import MeshHull, describe, hull_frame_mesh, ship_for_ice
@@ -145,12 +145,12 @@ def build(cfg, builder) -> CaseBuild:
                         f"(the water is laid round the whole hull, so the whole hull must be its wall)")
     x0 = _ship_x0(s)
     mesh = hull_surface(cfg)
-    layers = body_layers(cfg, 3)  # three for the ice; with water as particles, its kernel's reach
-    pts = shape_particles(mesh, dx, 3, layers)
+    # three layers for the ice; with water as particles, deepened to its kernel's reach at its spacing
+    pts, spacing, thickness = shell_particles(mesh, dx, 3, 3, *water_reach(cfg))
     keep = pts[:, 2] < w.level + s.hull_top_margin
     if s.hull_keep_length > 0:
         keep &= pts[:, 0] > -s.start_gap - s.hull_keep_length
-    pts = pts[keep]
+    pts, spacing = pts[keep], spacing[keep]
     from scipy.spatial import cKDTree
 
     gap, _ = cKDTree(sheet.positions).query(pts, k=1, distance_upper_bound=2.0 * builder.smoothing_length)
@@ -161,8 +161,8 @@ def build(cfg, builder) -> CaseBuild:
     body = Body(name="ship", velocity=(s.speed, 0.0, 0.0), contact="coulomb" if s.friction_coefficient > 0 else
                 "frictionless", friction_coefficient=s.friction_coefficient,
                 moment_reference=(x0, 0.0, w.level))  # midship on the centreline, at the waterline
-    builder.add_body(body, pts, shape_normals(mesh, pts, dx, 3), (mesh.vertices, mesh.faces), shape=mesh,
-                     thickness=layers * dx)
+    builder.add_body(body, pts, shape_normals(mesh, pts, dx, 3), (mesh.vertices, mesh.faces), spacing=spacing,
+                     shape=mesh, thickness=thickness)
     monitor = SheetPieces(sheet.positions, dx, sheet.lo, sheet.counts, material_from_config(m).softened_strain,
                           anchor=_anchor(cfg, sheet.counts), solid_count=len(sheet.positions), min_piece=sheet.counts[-1] ** 2)
     if w.model == "particles":  # the water's own free surface: no dry top to keep

@@ -52,14 +52,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ...bodies import Polygon, shape_normals, shape_particles
+from ...bodies import Polygon, shape_normals, shell_particles
 from ...builder import lattice_box
 from ...errors import CaseError
 from ...materials import material_from_config
 from ...state import Body
 from ...water import characteristic_length, floating_draft, hydrostatic_stress
 from ...water.buoyancy import up_axis
-from ...water.tank import body_layers
+from ...water.tank import water_reach
 from ..common import CaseBuild, CheckResult, Monitor
 from ..level_ice import floating_case
 
@@ -214,14 +214,14 @@ def build(cfg, builder) -> CaseBuild:
     x_lo, x_hi = -s.structure_depth / tan_a, s.structure_height / tan_a
     zl, zh = w.level - s.structure_depth, w.level + s.structure_height
     poly = Polygon(((x_lo, zl), (x_hi, zh), (x_hi - s.structure_width, zh), (x_lo - s.structure_width, zl)))
-    layers = body_layers(cfg, 3)  # three for the ice; with water as particles, its kernel's reach
-    pts = shape_particles(poly, dx, 2, layers)
+    # three layers for the ice; with water as particles, deepened to its kernel's reach at its spacing
+    pts, spacing, thickness = shell_particles(poly, dx, 2, 3, *water_reach(cfg))
     motion = (((0.0, 0.0, 0.0, 0.0), (s.ramp_time, s.speed, 0.0, 0.0)) if s.ramp_time > 0
               else ((0.0, s.speed, 0.0, 0.0),))
     mu = s.friction_coefficient
     builder.add_body(Body(name="structure", motion=motion, contact="coulomb" if mu > 0 else "frictionless",
-                          friction_coefficient=mu), pts, shape_normals(poly, pts, dx, 2), shape=poly,
-                     thickness=layers * dx)
+                          friction_coefficient=mu), pts, shape_normals(poly, pts, dx, 2), spacing=spacing, shape=poly,
+                     thickness=thickness)
     mat = material_from_config(m)
     monitor = BreakingMonitor(x, dx, geo["x_edge"], bottom, geo["nx"], geo["ny"], mat.softened_strain)
     # the mask follows the sheet every 5 ms of simulated time: 1/40 of the time the structure takes to advance

@@ -105,7 +105,7 @@ def mean_support_neighbours(solver, x: np.ndarray, sample: int = 20000) -> float
         inside = cKDTree(x).query_ball_point(x[idx], np.nextafter(two_h, 0.0), return_length=True)
         return float(np.mean(inside - 1))
     count = solver.neighbors.count.numpy()
-    index = solver.neighbors.index.numpy()
+    index = solver.neighbors.rows()
     total = 0
     for i in idx:
         nb = index[i, : count[i]]

@@ -99,7 +99,7 @@ def neighbour_counts(spec) -> dict:
     width = spec.options.max_neighbors or _default_max_neighbors(3, (2.0 * h + skin) / (2.0 * dx))
     nl = NeighborList(len(x), 3, F, 2.0 * h, width, "cpu", skin=skin)
     nl.build(wp.array(x, dtype=wp.vec3d, device="cpu"))
-    count, index = nl.count.numpy(), nl.index.numpy()
+    count, index = nl.count.numpy(), nl.rows()
     reach = 2.0 * h + skin
     inner = np.all((x > g[0] + reach) & (x < g[-1] - reach), axis=1)
     listed = count[inner].mean()

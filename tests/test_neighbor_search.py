@@ -69,7 +69,7 @@ def test_the_cell_walk_visits_the_lists_neighbours_in_its_order(dim, table_bits,
     lists.build(xw)
     cells.build(xw)
     assert lists.overflow.numpy()[0] == 0
-    count, index = lists.count.numpy(), lists.index.numpy()
+    count, index = lists.count.numpy(), lists.rows()
     assert count.mean() > (10 if dim == 2 else 25)  # a test with neighbours to find
     got_count, got = _visited(cells)
     assert np.array_equal(got_count, count)
@@ -99,7 +99,7 @@ def test_a_run_that_walks_the_cells_is_the_list_run_bit_for_bit(name, steps, ext
     b, _ = _run(name, "cells", steps, extra)
     ref = b.solver.neighbors.x_ref.numpy()
     assert not np.array_equal(ref, x0), "no rebuild in the run: the walk's own rebinning went untested"
-    assert b.solver.neighbors.index.shape == (1, 1) and a.solver.neighbors.index.shape[1] >= 8
+    assert b.solver.neighbors.index.shape == (1,) and a.solver.neighbors.max_neighbors >= 8
     sa, sb = a.state.to_numpy(), b.state.to_numpy()
     moved = np.abs(sa["particle_x"] - x0).max()
     assert moved > 0.0
@@ -163,4 +163,4 @@ def test_a_neighbour_table_too_large_for_the_free_memory_stops_with_one_line(mon
     assert msg.startswith("numerics.neighbor_search = 'list': the neighbour table of 7944 particles")
     assert "0.001 GB free" in msg and "numerics.neighbor_search = 'cells'" in msg
     cells = load_case("icebreaker", list(case_module("icebreaker").QUICK) + ["numerics.neighbor_search=cells"])
-    assert Simulation(cells).solver.neighbors.index.shape == (1, 1)
+    assert Simulation(cells).solver.neighbors.index.shape == (1,)

@@ -20,7 +20,7 @@ def test_matches_brute_force(dim, device):
     nl = NeighborList(n, dim, F, radius, 256, device)
     nl.build(wp.array(x, dtype=vec_type(F), device=device))
     count = nl.count.numpy()
-    index = nl.index.numpy()
+    index = nl.rows()
     assert nl.overflow.numpy()[0] == 0
     d2 = np.sum((x[:, None, :] - x[None, :, :]) ** 2, axis=-1)
     for i in range(n):
@@ -28,6 +28,36 @@ def test_matches_brute_force(dim, device):
         got = index[i, : count[i]].tolist()
         assert len(got) == len(set(got)), f"duplicate neighbour for particle {i}"
         assert set(got) == expected, f"particle {i}"
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_rows_of_two_widths_match_brute_force(dim, device):
+    # the first half of the particles (ice and bodies) in rows of one width, the rest (water, reaching
+    # further) in wider rows of one flat table: each row holds exactly the pairs closer than the pair's reach,
+    # and a water row cut at the ice's width, or read at the ice's offsets, would not
+    rng = np.random.default_rng(11 + dim)
+    n = 1200 if dim == 2 else 2000
+    x = np.zeros((n, 3))
+    x[:, :dim] = rng.uniform(-0.5, 0.5, size=(n, dim)) * (1.0 if dim == 2 else 0.6)
+    ws, radius, water_radius = n // 2, 0.1, 0.2
+    width, water_width = (160, 320) if dim == 2 else (256, 512)
+    F = wp.float64
+    nl = NeighborList(n, dim, F, radius, width, device, water_start=ws, water_radius=water_radius,
+                      water_max_neighbors=water_width)
+    nl.build(wp.array(x, dtype=vec_type(F), device=device))
+    assert nl.overflow.numpy()[0] == 0 and nl.entries == ws * width + (n - ws) * water_width
+    count, rows = nl.count.numpy(), nl.rows()
+    assert count[ws:].max() > width  # the water's rows need more than the ice's width
+    d2 = np.sum((x[:, None, :] - x[None, :, :]) ** 2, axis=-1)
+    water = np.arange(n) >= ws
+    reach = np.where(water[:, None] | water[None, :], water_radius, radius)
+    for i in range(n):
+        expected = set(np.nonzero((d2[i] < reach[i] ** 2) & (np.arange(n) != i))[0].tolist())
+        got = rows[i, : count[i]].tolist()
+        assert len(got) == len(set(got)) and set(got) == expected, f"particle {i}"
+    peaks = NeighborList.peak_counts(wp.array(x, dtype=vec_type(F), device=device), dim, F, radius,
+                                     water_start=ws, water_radius=water_radius)
+    assert peaks == (int(count[:ws].max()), int(count[ws:].max()))
 
 
 def test_overflow_is_reported(device):
@@ -91,14 +121,26 @@ def test_cell_slot_order_is_the_order_of_the_search_table(device):
 ])
 def test_the_neighbour_table_holds_the_start_of_water_coarser_than_the_ice(case, override):
     # a water particle under fine ice reaches many more ice particles than the ice's lattice estimate counts
-    # (118 under the H/8 sheet against the 96 the table had; about 800 under the 3D floe): the table holds
-    # the start's peak with the margin a run needs, and never less than the peak itself
+    # (118 under the H/8 sheet against the 96 the table had; about 800 under the 3D floe): each phase's rows
+    # hold their own start's peak (counted here by brute force: a pair with a water particle in it reaches
+    # 2 h_w + skin, any other 2 h + skin) with the margin a run needs; the ice's and the bodies' rows, which
+    # reach 2 h among their own, are narrower than the water's
+    from scipy.spatial import cKDTree
+
     from icesph.config import load_case
-    from icesph.integration.solver import NEIGHBOR_MARGIN, _water_radius
+    from icesph.integration.solver import NEIGHBOR_MARGIN
     from icesph.run import Simulation
 
     sim = Simulation(load_case(case, override))
     m, nb = sim.model, sim.solver.neighbors
-    peak = NeighborList.peak_count(m.particle_x0, m.dim, m.scalar, 2.0 * m.smoothing_length, nb.skin,
-                                   water_start=m.body_end, water_radius=_water_radius(m))
-    assert nb.max_neighbors >= NEIGHBOR_MARGIN * peak, (nb.max_neighbors, peak)
+    x = m.particle_x0.numpy().astype(float)
+    ws = m.body_end
+    reach, reach_w = 2.0 * m.smoothing_length + nb.skin, 2.0 * m.water.smoothing_length + nb.skin
+    solid, water = cKDTree(x[:ws]), cKDTree(x[ws:])
+    peak_s = int(np.max(solid.query_ball_point(x[:ws], np.nextafter(reach, 0), return_length=True) - 1
+                        + water.query_ball_point(x[:ws], np.nextafter(reach_w, 0), return_length=True)))
+    peak_w = int(np.max(cKDTree(x).query_ball_point(x[ws:], np.nextafter(reach_w, 0), return_length=True) - 1))
+    assert nb.max_neighbors >= NEIGHBOR_MARGIN * peak_s, (nb.max_neighbors, peak_s)
+    assert nb.water_max_neighbors >= NEIGHBOR_MARGIN * peak_w, (nb.water_max_neighbors, peak_w)
+    assert nb.max_neighbors < nb.water_max_neighbors
+    assert nb.entries == ws * nb.max_neighbors + (len(x) - ws) * nb.water_max_neighbors

@@ -327,11 +327,14 @@ class Simulation:
                 f"{self.model.material.p_wave_speed:.4g} m/s). Try a smaller numerics.cfl or more viscosity."
             )
         i = -code - 1
+        nb = self.solver.neighbors
+        water = i >= self.model.body_end
         return (
-            f"neighbour list overflow at step {self.step_count} (t = {self.time:.6g} s): particle {i} at "
+            f"neighbour list overflow at step {self.step_count} (t = {self.time:.6g} s): "
+            f"{'water particle' if water else 'particle'} {i} at "
             f"x = ({x[i][0]:.6g}, {x[i][1]:.6g}, {x[i][2]:.6g}) m has more than "
-            f"{self.solver.neighbors.max_neighbors} neighbours within 2h: the particles have clumped (a wider list: "
-            f"numerics.max_neighbors)."
+            f"{nb.water_max_neighbors if water else nb.max_neighbors} neighbours within "
+            f"{'2 h_w' if water else '2h'}: the particles have clumped (a wider list: numerics.max_neighbors)."
         )
 
 

@@ -54,7 +54,7 @@ from ..types import vec_type
 from ..water.buoyancy import Water, up_axis
 from .launcher import LaunchPlan
 
-__all__ = ["FluidOptions", "NeighborTableTooLarge", "Solver", "SolverOptions", "neighbor_capacity", "run_features",
+__all__ = ["FluidOptions", "NeighborTableTooLarge", "Solver", "SolverOptions", "neighbor_capacity", "neighbor_capacities", "run_features",
            "stable_time_step", "step_kernels"]
 
 
@@ -63,7 +63,7 @@ class NeighborTableTooLarge(MemoryError):
 
     def __init__(self, particles: int, width: int, table_bytes: int, free: int, device: str):
         self.particles, self.width, self.table_bytes, self.free, self.device = particles, width, table_bytes, free, device
-        super().__init__(f"the neighbour table of {particles} particles x {width} entries takes "
+        super().__init__(f"the neighbour table of {particles} particles, rows of up to {width} entries, takes "
                          f"{table_bytes / 1e9:.3g} GB, and {device} has {free / 1e9:.3g} GB free")
 
 
@@ -159,30 +159,49 @@ def _water_radius(model: Model) -> float | None:
     return 2.0 * model.water.smoothing_length
 
 
-def neighbor_capacity(model: Model, options: SolverOptions) -> int:
-    """Entries per particle of the neighbour table: ``options.max_neighbors`` if given, else the most
-    neighbours any particle of the model has at its reference positions times :data:`NEIGHBOR_MARGIN`,
-    rounded up to a multiple of 8, and at most the lattice estimate with its margin of 1.6 (the table is
-    the largest array of a run: 56% of its memory in 3D with the lattice estimate). With water at a larger
-    spacing, a particle at the interface meets both phases' neighbours, so the lattice cap counts both: a water
-    particle with half its reach among the finer phase's particles."""
+def neighbor_capacities(model: Model, options: SolverOptions) -> tuple[int, int]:
+    """Entries per particle of the neighbour table, (the ice's and the bodies' rows, the water's rows):
+    ``options.max_neighbors`` for both if given, else for each the most neighbours any of its particles has at
+    the reference positions times :data:`NEIGHBOR_MARGIN`, rounded up to a multiple of 8, and at most the
+    lattice estimate with its margin of 1.6 (the table is the largest array of a run: 56% of its memory in 3D
+    with the lattice estimate), never below the start's own peak. With water at a larger spacing the rows
+    differ: a particle at the interface meets both phases' neighbours, so the lattice cap counts both, half of
+    its support in each, and a water particle reaches 2 h_w, eight times the ice's volume in 3D at twice the
+    spacing; each phase's rows get their own width, so the ice's and the bodies' rows are not as wide as the
+    water's."""
     if options.max_neighbors:
-        return options.max_neighbors
+        return options.max_neighbors, options.max_neighbors
     h = model.smoothing_length
     skin = options.neighbor_skin * h
-    cap = _default_max_neighbors(model.dim, (2.0 * h + skin) / (2.0 * model.spacing))
+    ice_reach = 2.0 * h + skin
+    cap = _default_max_neighbors(model.dim, ice_reach / (2.0 * model.spacing))
+    caps = [cap, cap]
     water_radius = _water_radius(model)
     if water_radius is not None:
-        # a water particle against the ice or a wall: half its reach among the finer phase's particles, half
-        # among its own (with the lattice estimate's margin; the cap was twice the ice's, which a 2D water
-        # particle under a sheet at twice the ice's spacing already exceeds at t = 0: 118 against 96)
+        # a particle against the other phase: half its support among each phase's particles (with the lattice
+        # estimate's margin; one cap of twice the ice's, which a 2D water particle under a sheet at twice the
+        # ice's spacing already exceeded at t = 0: 118 against 96). A water particle reaches 2 h_w among both; an
+        # ice or body particle reaches 2 h among its own and 2 h_w among the water's
         reach = water_radius + skin
-        half = [0.5 * _default_max_neighbors(model.dim, reach / (2.0 * dx)) for dx in (model.spacing, model.water.spacing)]
-        cap = max(cap, int(math.ceil(sum(half) / 8.0) * 8))
-    peak = NeighborList.peak_count(model.particle_x0, model.dim, model.scalar, 2.0 * h, skin,
-                                   water_start=model.body_end, water_radius=water_radius)
+
+        def lattice(r, dx):
+            return 0.5 * _default_max_neighbors(model.dim, r / (2.0 * dx))
+
+        water = lattice(reach, model.spacing) + lattice(reach, model.water.spacing)
+        solid = lattice(ice_reach, model.spacing) + lattice(reach, model.water.spacing)
+        caps = [max(cap, int(math.ceil(solid / 8.0) * 8)), max(cap, int(math.ceil(water / 8.0) * 8))]
+    peaks = NeighborList.peak_counts(model.particle_x0, model.dim, model.scalar, 2.0 * h, skin,
+                                     water_start=model.body_end, water_radius=water_radius)
+    if model.water is None or model.water_count == 0:
+        peaks = (peaks[0], peaks[0])
     # never below the start's own peak: a table that cannot hold the layout it starts from overflows at once
-    return max(min(cap, int(math.ceil(NEIGHBOR_MARGIN * max(peak, 1) / 8.0) * 8)), int(math.ceil(peak / 8.0) * 8))
+    return tuple(max(min(c, int(math.ceil(NEIGHBOR_MARGIN * max(p, 1) / 8.0) * 8)), int(math.ceil(p / 8.0) * 8))
+                 for c, p in zip(caps, peaks))
+
+
+def neighbor_capacity(model: Model, options: SolverOptions) -> int:
+    """The wider of the table's two row widths (:func:`neighbor_capacities`)."""
+    return max(neighbor_capacities(model, options))
 
 
 def run_features(model: Model, options: SolverOptions) -> Features:
@@ -243,15 +262,15 @@ class Solver:
 
         skin = options.neighbor_skin * h
         listed = options.neighbor_search == "list"
-        max_nbr = neighbor_capacity(model, options) if listed else 0
+        max_nbr, water_nbr = neighbor_capacities(model, options) if listed else (0, 0)
         if listed:  # say so before allocating, rather than fail inside an allocation
             free = free_bytes(dev)
-            table = 4 * n * max_nbr
+            table = 4 * (model.body_end * max_nbr + (n - model.body_end) * water_nbr)
             if free is not None and table > TABLE_SHARE * free:
-                raise NeighborTableTooLarge(n, max_nbr, table, free, str(dev))
+                raise NeighborTableTooLarge(n, max(max_nbr, water_nbr), table, free, str(dev))
         self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin,
                                       search=options.neighbor_search, water_start=model.body_end,
-                                      water_radius=_water_radius(model))
+                                      water_radius=_water_radius(model), water_max_neighbors=water_nbr)
         #: the work arrays by name (:func:`icesph.sph.work.allocate_work`), each also an attribute of the solver
         #: (``solver.grad_v``, ...), and bundled in :attr:`work`, the struct every kernel of a step receives
         self.arrays = allocate_work(model, self.features)

@@ -16,7 +16,10 @@ the same four device functions, so it does not know where they come from:
             ...                           # the pair (i, j)
 
 ``search = "list"`` reads the table that :class:`~icesph.neighbors.NeighborList` filled at its last build
-(``max_neighbors`` int32 per particle: 480 of the 782 bytes per particle of a 3D float32 run).
+(``max_neighbors`` int32 per particle: 480 of the 782 bytes per particle of a 3D float32 run), one row per
+particle in one flat array: the rows of the particles before the water (ice and bodies) ``width`` long, the
+water's ``water_width`` long (:func:`neighbor_row`), since a water particle at twice the ice's spacing reaches
+eight times the volume, and a table as wide as its rows for every particle is the largest array of a mixed run.
 ``search = "cells"`` keeps no table: each pass walks the cells of the last build again and takes a
 candidate under exactly the tests the list's build applies (not i itself, closer than ``radius + skin`` at
 the build's positions, binned in the visited cell, which tells apart two cells hashed to one slot). The two
@@ -31,7 +34,7 @@ import warp as wp
 
 from ..types import vec_type
 
-__all__ = ["SEARCHES", "cell_funcs", "neighbor_struct", "neighbor_access", "reach_func"]
+__all__ = ["SEARCHES", "cell_funcs", "neighbor_struct", "neighbor_access", "reach_func", "row_func"]
 
 #: the ways a pair kernel can find its neighbours (``numerics.neighbor_search``)
 SEARCHES = ("list", "cells")
@@ -71,13 +74,17 @@ def neighbor_struct(F):
     last build (``sorted_index``, ``cell_start``, ``cell_end``, ``x_ref``) with its constants. The arrays a
     search does not read hold one element. ``reach_sq`` is (radius + skin)^2; with water particles at
     another spacing (``water_start``: the first water particle), a pair with a water particle in it reaches
-    ``reach_water_sq`` instead (the water's larger support) and the cells have that side."""
+    ``reach_water_sq`` instead (the water's larger support) and the cells have that side. ``index`` holds the
+    rows of the list, ``width`` entries for a particle before ``water_start`` and ``water_width`` for a water
+    particle (:func:`neighbor_row`)."""
     V = vec_type(F)
 
     @wp.struct
     class Neighbors:
         count: wp.array(dtype=wp.int32)
-        index: wp.array2d(dtype=wp.int32)
+        index: wp.array(dtype=wp.int32)
+        width: int
+        water_width: int
         sorted_index: wp.array(dtype=wp.int32)
         cell_start: wp.array(dtype=wp.int32)
         cell_end: wp.array(dtype=wp.int32)
@@ -90,6 +97,21 @@ def neighbor_struct(F):
         groups: int
 
     return Neighbors
+
+
+@functools.cache
+def row_func(F):
+    """``neighbor_row(nb, i)``: where particle i's row of the list starts in ``nb.index`` (int64: a table of a
+    few million water particles holds more than 2^31 entries)."""
+    NB = neighbor_struct(F)
+
+    @wp.func
+    def neighbor_row(nb: NB, i: int) -> wp.int64:
+        if i < nb.water_start:
+            return wp.int64(i) * wp.int64(nb.width)
+        return wp.int64(nb.water_start) * wp.int64(nb.width) + wp.int64(i - nb.water_start) * wp.int64(nb.water_width)
+
+    return neighbor_row
 
 
 @functools.cache
@@ -119,6 +141,7 @@ def neighbor_access(dim: int, F, search: str, multires: bool = False):
     cells = search == "cells"
     cell_of, hash_cell = cell_funcs(F)
     pair_reach_sq = reach_func(F, multires)
+    neighbor_row = row_func(F)
 
     @wp.func
     def group_cell(ci: wp.vec3i, g: int) -> wp.vec3i:
@@ -165,6 +188,6 @@ def neighbor_access(dim: int, F, search: str, multires: bool = False):
             if cj[0] != c[0] or cj[1] != c[1] or cj[2] != c[2]:
                 return -1
             return j
-        return nb.index[i, k]
+        return nb.index[neighbor_row(nb, i) + wp.int64(k)]
 
     return nb_home, nb_ref, nb_span, nb_pick

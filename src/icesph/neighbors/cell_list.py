@@ -27,7 +27,7 @@ import functools
 import warp as wp
 
 from ..types import vec_type
-from .access import EMPTY, SEARCHES, cell_funcs, neighbor_struct, reach_func
+from .access import EMPTY, SEARCHES, cell_funcs, neighbor_struct, reach_func, row_func
 
 __all__ = ["NeighborList", "neighbor_kernels"]
 
@@ -40,6 +40,7 @@ def _kernels(dim: int, F, multires: bool = False):
     NB = neighbor_struct(F)
     cell_of, hash_cell = cell_funcs(F)
     pair_reach_sq = reach_func(F, multires)
+    neighbor_row = row_func(F)
 
     @wp.kernel(module="unique", enable_backward=False)
     def reset_flag(
@@ -121,11 +122,10 @@ def _kernels(dim: int, F, multires: bool = False):
         inv_cell: F,
         nb: NB,
         mask: wp.uint32,
-        max_neighbors: int,
         rebuild: wp.array(dtype=wp.int32),
         # outputs
         nbr_count: wp.array(dtype=wp.int32),
-        nbr_index: wp.array2d(dtype=wp.int32),
+        nbr_index: wp.array(dtype=wp.int32),
         overflow: wp.array(dtype=wp.int32),
         x_ref: wp.array(dtype=V),
         peak: wp.array(dtype=wp.int32),
@@ -133,6 +133,13 @@ def _kernels(dim: int, F, multires: bool = False):
         i = wp.tid() + tid_offset
         if rebuild[0] == 0:
             return
+        # this particle's row and its width: the water's rows are as wide as its reach needs
+        row = neighbor_row(nb, i)
+        max_neighbors = nb.width
+        phase = int(0)
+        if i >= nb.water_start:
+            max_neighbors = nb.water_width
+            phase = 1
         xi = x[i]
         x_ref[i] = xi
         ci = cell_of(xi, inv_cell)
@@ -158,9 +165,9 @@ def _kernels(dim: int, F, multires: bool = False):
                                     cj = cell_of(xj, inv_cell)
                                     if cj[0] == c[0] and cj[1] == c[1] and cj[2] == c[2]:
                                         if count < max_neighbors:
-                                            nbr_index[i, count] = j
+                                            nbr_index[row + wp.int64(count)] = j
                                         count += 1
-        wp.atomic_max(peak, 0, count)
+        wp.atomic_max(peak, phase, count)
         if count > max_neighbors:
             overflow[0] = i + 1
             count = max_neighbors
@@ -185,15 +192,18 @@ def _kernels(dim: int, F, multires: bool = False):
 class NeighborList:
     """Neighbours within ``radius`` (+ ``skin``) of each of ``n`` particles, rebuilt by :meth:`build`.
 
-    ``search = "list"``: the pair kernels read ``count`` (n,) int32 and ``index`` (n, max_neighbors) int32.
-    ``search = "cells"``: no table; they walk the cell table of the last build (:mod:`icesph.neighbors.access`),
-    ``count`` and ``index`` hold one element and ``max_neighbors`` is ignored. Either way they receive
-    :attr:`access`. ``overflow`` holds 0, or 1 + the index of a particle whose list was cut short.
+    ``search = "list"``: the pair kernels read ``count`` (n,) int32 and ``index``, the rows of the list end to
+    end (int32): ``max_neighbors`` entries for each particle before ``water_start``, ``water_max_neighbors``
+    (default the same) for each water particle (:func:`icesph.neighbors.access.row_func`; :meth:`rows` gives
+    them as a table on the host). ``search = "cells"``: no table; they walk the cell table of the last build
+    (:mod:`icesph.neighbors.access`), ``count`` and ``index`` hold one element and the widths are ignored.
+    Either way they receive :attr:`access`. ``overflow`` holds 0, or 1 + the index of a particle whose list
+    was cut short; ``peak`` the most neighbours of a particle before the water's and of a water particle.
     """
 
     def __init__(self, n: int, dim: int, F, radius: float, max_neighbors: int, device, skin: float = 0.0,
                  search: str = "list", table_bits: int | None = None, water_start: int | None = None,
-                 water_radius: float | None = None):
+                 water_radius: float | None = None, water_max_neighbors: int | None = None):
         if search not in SEARCHES:
             raise ValueError(f"neighbour search must be one of {SEARCHES}, got {search!r}")
         self.n = n
@@ -203,6 +213,7 @@ class NeighborList:
         self.search = search
         listed = search == "list"
         self.max_neighbors = max_neighbors if listed else 0
+        self.water_max_neighbors = (max_neighbors if water_max_neighbors is None else water_max_neighbors) if listed else 0
         self.device = device
         self._F = F
         # slots: the power of two at or above n (``table_bits`` given: 2**table_bits, e.g. a small table that
@@ -227,17 +238,20 @@ class NeighborList:
         self.cell_start = wp.zeros(self.table_size, dtype=wp.int32, device=device)
         self.cell_end = wp.zeros(self.table_size, dtype=wp.int32, device=device)
         self.count = wp.zeros(n if listed else 1, dtype=wp.int32, device=device)
-        self.index = wp.zeros((n, max_neighbors) if listed else (1, 1), dtype=wp.int32, device=device)
+        ws = min(self._water_start, n)
+        self.entries = ws * self.max_neighbors + (n - ws) * self.water_max_neighbors if listed else 1
+        self.index = wp.zeros(max(self.entries, 1), dtype=wp.int32, device=device)
         self.overflow = wp.zeros(1, dtype=wp.int32, device=device)
-        #: the most neighbours any particle had at a build, before the list was cut to the capacity (on the
-        #: CPU, where a build runs on two threads, a diagnostic only: the two halves race on it)
-        self.peak = wp.zeros(1, dtype=wp.int32, device=device)
+        #: the most neighbours a particle before the water's and a water particle had at a build, before the
+        #: list was cut to the capacity
+        self.peak = wp.zeros(2, dtype=wp.int32, device=device)
         self.rebuild = wp.zeros(1, dtype=wp.int32, device=device)
         V = vec_type(F)
         self.x_ref = wp.full(n, value=V(F(1.0e30), F(1.0e30), F(1.0e30)), dtype=V, device=device)
         self._k = _kernels(dim, F, self.multires)
         a = neighbor_struct(F)()
         a.count, a.index, a.x_ref = self.count, self.index, self.x_ref
+        a.width, a.water_width = self.max_neighbors, self.water_max_neighbors
         a.sorted_index, a.cell_start, a.cell_end = self.sorted_index, self.cell_start, self.cell_end
         a.inv_cell, a.reach_sq, a.mask = self._inv_cell, self._reach_sq, self._mask
         a.reach_water_sq, a.water_start = self._reach_water_sq, self._water_start
@@ -269,7 +283,7 @@ class NeighborList:
         plan.add(
             collect, n,
             [x, self.sorted_index, self.cell_start, self.cell_end, self._inv_cell, self.access, self._mask,
-             self.max_neighbors, self.rebuild],
+             self.rebuild],
             [self.count, self.index, self.overflow, self.x_ref, self.peak],
             offset=0,
         )
@@ -288,12 +302,29 @@ class NeighborList:
         plan.run()
         self.rebuild.zero_()
 
+    def rows(self) -> "np.ndarray":
+        """The list as a host table (n, the wider of the two widths) int32, each row's entries past its count
+        (and past its own width) -1."""
+        import numpy as np
+
+        n, ws = self.n, min(self._water_start, self.n)
+        width = max(self.max_neighbors, self.water_max_neighbors)
+        flat, count = self.index.numpy(), self.count.numpy()
+        out = np.full((n, width), -1, dtype=np.int32)
+        parts = ((0, ws, 0, self.max_neighbors), (ws, n, ws * self.max_neighbors, self.water_max_neighbors))
+        for lo, hi, start, w in parts:
+            if hi > lo and w:
+                block = flat[start:start + (hi - lo) * w].reshape(hi - lo, w)
+                keep = np.arange(w)[None, :] < count[lo:hi, None]
+                out[lo:hi, :w] = np.where(keep, block, -1)
+        return out
+
     @classmethod
-    def peak_count(cls, x: wp.array, dim: int, F, radius: float, skin: float = 0.0, water_start: int | None = None,
-                   water_radius: float | None = None) -> int:
+    def peak_counts(cls, x: wp.array, dim: int, F, radius: float, skin: float = 0.0, water_start: int | None = None,
+                    water_radius: float | None = None) -> tuple[int, int]:
         """The most neighbours within ``radius + skin`` (a pair with a water particle: ``water_radius + skin``)
-        that any of the particles at ``x`` has, found with a table of width one (4 bytes per particle) and one
-        thread, so the count is exact."""
+        that a particle before ``water_start`` and a water particle at ``x`` have, found with a table of width
+        one (4 bytes per particle) and one thread, so the counts are exact."""
         from ..integration.launcher import LaunchPlan
 
         probe = cls(len(x), dim, F, radius, 1, x.device, skin=skin, water_start=water_start, water_radius=water_radius)
@@ -301,7 +332,14 @@ class NeighborList:
         plan._split = False
         probe.add_to_plan(plan, x)
         plan.run()
-        return int(probe.peak.numpy()[0])
+        peak = probe.peak.numpy()
+        return int(peak[0]), int(peak[1])
+
+    @classmethod
+    def peak_count(cls, x: wp.array, dim: int, F, radius: float, skin: float = 0.0, water_start: int | None = None,
+                   water_radius: float | None = None) -> int:
+        """The most neighbours any particle at ``x`` has (:meth:`peak_counts`, the larger of the two)."""
+        return max(cls.peak_counts(x, dim, F, radius, skin, water_start, water_radius))
 
     def build(self, x: wp.array) -> None:
         """Rebuild (if needed) from positions ``x`` (n,) vec3, outside any plan."""

@@ -24,6 +24,7 @@ In 2D the positions are ``vec3`` with z = 0 and only the cells of the z = 0 laye
 
 import functools
 
+import numpy as np
 import warp as wp
 
 from ..types import vec_type
@@ -302,11 +303,9 @@ class NeighborList:
         plan.run()
         self.rebuild.zero_()
 
-    def rows(self) -> "np.ndarray":
+    def rows(self) -> np.ndarray:
         """The list as a host table (n, the wider of the two widths) int32, each row's entries past its count
         (and past its own width) -1."""
-        import numpy as np
-
         n, ws = self.n, min(self._water_start, self.n)
         width = max(self.max_neighbors, self.water_max_neighbors)
         flat, count = self.index.numpy(), self.count.numpy()

@@ -75,7 +75,8 @@ def main():
                 "ice": m.solid_count, "water": water, "walls and bodies": m.body_end - m.solid_count,
                 "bytes_per_particle": sum(arrays.values()) / n,
                 "neighbor_table_bytes_per_particle": sum(v for k, v in arrays.items() if k.startswith("solver.neighbors")) / n,
-                "neighbor_width": sim.solver.neighbors.max_neighbors}
+                "neighbor_width": sim.solver.neighbors.max_neighbors,
+                "neighbor_width_water": sim.solver.neighbors.water_max_neighbors}
             sim.advance(2)  # compile and warm up
             rows[(label, precision)]["mean_neighbors"] = float(np.mean(sim.solver.neighbors.count.numpy()))
             sims[(label, precision)] = sim
@@ -103,11 +104,12 @@ def main():
              f"Written by `{cmd}` (ICESPH_THREADS={threads}): the runs of `benchmarks/phases.py`'s docstring, built "
              "from their case files; bytes of every device array per particle, and the median particle-steps/s of "
              f"{args.rounds} rounds of {args.steps} steps taking the runs in turn.", "",
-             "| run | precision | particles (ice / water / walls) | B/particle | of which the neighbour list | list width | mean neighbours | particle-steps/s |",
+             "| run | precision | particles (ice / water / walls) | B/particle | of which the neighbour list | list widths (ice and walls / water) | mean neighbours | particle-steps/s |",
              "|---|---|---|---|---|---|---|---|"]
     for (label, precision), r in rows.items():
         lines.append(f"| {label} | {precision} | {r['particles']} ({r['ice']} / {r['water']} / {r['walls and bodies']}) "
-                     f"| {r['bytes_per_particle']:.0f} | {r['neighbor_table_bytes_per_particle']:.0f} | {r['neighbor_width']} "
+                     f"| {r['bytes_per_particle']:.0f} | {r['neighbor_table_bytes_per_particle']:.0f} | {r['neighbor_width']} / "
+                     f"{r.get('neighbor_width_water', r['neighbor_width'])} "
                      f"| {r['mean_neighbors']:.0f} "
                      f"| {r['particle_steps_per_second']:.3g} |")
     for water in ("water alone", "water alone, the ice's kernel"):
@@ -115,9 +117,9 @@ def main():
             f"{p}: memory {rows[(water, p)]['bytes_per_particle'] / rows[('ice alone', p)]['bytes_per_particle']:.2f}, "
             f"time {rows[('ice alone', p)]['particle_steps_per_second'] / rows[(water, p)]['particle_steps_per_second']:.2f}"
             for p in PRECISIONS) + " (time: the inverse ratio of the rates; below 1, water costs less)."]
-    lines += ["", "The neighbour table has one width for every particle (the largest count at the start, with a margin), "
-              "so where the water's kernel reaches farther than the ice's, the ice's and the walls' rows are as wide "
-              "as the water's: the mixed run's memory per particle is the water's."]
+    lines += ["", "The neighbour table's rows have two widths, one for the ice and the walls and one for the water, each "
+              "its phase's largest count at the start with a margin; where the water's kernel reaches farther than "
+              "the ice's, a water row is the wider."]
     Path(f"{stem}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -64,6 +64,9 @@ def test_quick_icebreaker_breaks_ice_at_the_bow(tmp_path):
     (["setup.ship.bow_length=9.0"], r"setup.ship.bow_length = 9.0: expected less than"),
     (['water.model="particles"', "water.depth=0.5", "water.tank_x=[-6.0, 1.0]", "water.tank_y=[-0.8, 0.8]",
       "water.sound_speed=40.0"], r"setup.hull_keep_length = 0.5: expected 0 with water as particles"),
+    (['water.model="particles"', "water.depth=0.5", "water.tank_x=[-6.0, 1.0]", "water.tank_y=[-0.8, 0.8]",
+      "water.sound_speed=40.0", "setup.hull_keep_length=0", "water.damping_length=1.0", "water.damping_rate=5.0"],
+     r"water.damping_length = 1.0: the damping zones \(x < -5 m and x > 0 m\) reach the hull and the ice sheet"),
 ])
 def test_bad_icebreaker_inputs_are_refused_before_any_work(override, match):
     with pytest.raises(CaseError, match=match):

@@ -129,3 +129,22 @@ def test_face_friction_turns_the_load_by_coulombs_angle(tmp_path):
     sel = (s["time"] > 0.2) & (s["time"] <= 0.6)
     ratio = float(np.median(-s["structure_fx"][sel] / s["structure_fy"][sel]))
     assert ratio == pytest.approx(1.1 / 0.9, rel=0.01), ratio
+
+
+@pytest.mark.parametrize("override, words", [
+    (["water.damping_length=0.5"], "water.damping_length = 0.5: the damping zones (x < -0.3 m and x > 2.4 m) reach "
+                                   "the structure and the ice sheet (-0.4 to 2.609 m)"),
+    (["water.depth=0.31"], "water.depth = 0.31: the bodies reach 0.3 m below the level; expected the bottom below "
+                           "them by a clearance of two water cells (a depth of at least 0.32 m)"),
+    (["water.tank_x=[-0.3, 2.9]", "water.damping_length=0"], "water.tank_x = [-0.3, 2.9]: the bodies reach from "
+                                                             "-0.395 to 2.644 m along x"),
+])
+def test_the_slope_in_water_refuses_a_tank_that_would_spoil_it_in_one_line(override, words):
+    # damping where the ice bends or the structure pushes, a structure that all but touches the bottom (no
+    # water flows under it), a structure inside the tank's wall: each refused before any step
+    from icesph.errors import CaseError
+    from icesph.run import Simulation
+
+    with pytest.raises(CaseError) as e:
+        Simulation(load_case("sloping-structure-water", override))
+    assert words in str(e.value) and "\n" not in str(e.value).strip(), str(e.value)

@@ -45,6 +45,7 @@ CASES = {
     "moving-load-buoyancy": "moving_load/case_buoyancy.toml",
     "moving-load-fine": "moving_load/case_fine.toml",
     "sloping-structure-31mpa": "sloping_structure/case_31mpa.toml",
+    "sloping-structure-water": "sloping_structure/case_water.toml",
 }
 
 

@@ -32,7 +32,7 @@ from scipy.spatial import cKDTree
 from ..errors import CaseError
 from ..state import Body
 
-__all__ = ["add_water_tank", "water_reach", "hydrostatic_density", "fluid_options", "fluid_material", "TANK"]
+__all__ = ["add_water_tank", "water_reach", "check_damping_clear", "hydrostatic_density", "fluid_options", "fluid_material", "TANK"]
 
 #: the name of the tank's walls among the bodies
 TANK = "tank"
@@ -78,6 +78,20 @@ def water_reach(cfg) -> tuple[float, float | None]:
         return 0.0, None
     dxw = w.spacing(cfg.numerics.spacing, cfg.case.dimension)
     return 2.0 * w.h_over_dx * dxw, dxw
+
+
+def check_damping_clear(cfg, lo: float, hi: float, what: str) -> None:
+    """A CaseError naming ``water.damping_length`` where the damping zones at the tank's ends reach into
+    ``lo <= x <= hi`` [m], the case's working area (``what``: e.g. "the ice sheet"): damping there would take
+    energy out of the very motion the case measures."""
+    w = cfg.water
+    if w is None or w.model != "particles" or not w.damping_length > 0:
+        return
+    zone_lo, zone_hi = w.tank_x[0] + w.damping_length, w.tank_x[1] - w.damping_length
+    if zone_lo > lo or zone_hi < hi:
+        raise CaseError(f"water.damping_length = {w.damping_length!r}: the damping zones (x < {zone_lo:.4g} m and "
+                        f"x > {zone_hi:.4g} m) reach {what} ({lo:.4g} to {hi:.4g} m); expected them clear of it "
+                        f"(a shorter zone, or a longer tank)")
 
 
 def _tank_walls(w, dx: float, dim: int, layers: int) -> tuple[np.ndarray, np.ndarray]:
@@ -207,9 +221,11 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
         if not len(pts):
             continue
         low = float(np.min(pts[:, up])) - 0.5 * dx
-        if low < bottom:
+        # a clearance of two water cells, so that water flows under the lowest of them
+        if low < bottom + 2.0 * dxw - 1e-9 * dxw:
             raise CaseError(f"water.depth = {w.depth!r}: {label} reach {w.level - low:.4g} m below the level; expected "
-                            f"the bottom below them (a depth above {w.level - low:.4g} m plus a clearance)")
+                            f"the bottom below them by a clearance of two water cells (a depth of at least "
+                            f"{w.level - low + 2.0 * dxw:.4g} m)")
         for k, a in enumerate(horiz):
             lo, hi = spans[k]
             if float(np.min(pts[:, a])) - 0.5 * dx < lo - 1e-9 * dx or float(np.max(pts[:, a])) + 0.5 * dx > hi + 1e-9 * dx:

@@ -41,7 +41,7 @@ from ...materials import material_from_config
 from ...state import Body
 from ...water import characteristic_length
 from ...water.buoyancy import up_axis
-from ...water.tank import water_reach
+from ...water.tank import check_damping_clear, water_reach
 from ..common import CaseBuild, CheckResult, ForceZone
 from ..level_ice import SheetPieces, add_floating_sheet, floating_case
 from .ship import MeshHull, describe, hull_frame_mesh, ship_for_ice
@@ -145,6 +145,7 @@ def build(cfg, builder) -> CaseBuild:
                         f"(the water is laid round the whole hull, so the whole hull must be its wall)")
     x0 = _ship_x0(s)
     mesh = hull_surface(cfg)
+    check_damping_clear(cfg, float(np.min(mesh.vertices[:, 0])), s.sheet_length, "the hull and the ice sheet")
     # three layers for the ice; with water as particles, deepened to its kernel's reach at its spacing
     pts, spacing, thickness = shell_particles(mesh, dx, 3, 3, *water_reach(cfg))
     keep = pts[:, 2] < w.level + s.hull_top_margin

@@ -59,7 +59,7 @@ from ...materials import material_from_config
 from ...state import Body
 from ...water import characteristic_length, floating_draft, hydrostatic_stress
 from ...water.buoyancy import up_axis
-from ...water.tank import water_reach
+from ...water.tank import check_damping_clear, water_reach
 from ..common import CaseBuild, CheckResult, Monitor
 from ..level_ice import floating_case
 
@@ -201,6 +201,8 @@ def build(cfg, builder) -> CaseBuild:
             f"setup.structure_height = {s.structure_height!r}, setup.structure_depth = {s.structure_depth!r}: the face "
             f"must reach above the ice's top ({top - w.level:.4g} m) and below its bottom ({w.level - bottom:.4g} m)"
         )
+    x_lo = -s.structure_depth / geo["tan_a"] - s.structure_width  # the structure's rear at t = 0
+    check_damping_clear(cfg, x_lo, geo["x_end"], "the structure and the ice sheet")
     x = lattice_box([geo["x_edge"], bottom, 0.0], [geo["x_end"], top, 0.0], dx, 2)
     carried = 0.0 if w.model == "particles" else w.density  # simulated water carries the sheet by its pressure
     stress = hydrostatic_stress(x[:, 1], top, w.level, m.density, carried, g, 2, m.poisson_ratio)

@@ -11,6 +11,10 @@ CASE`` keeps its run in, by default), with its snapshots and plots.
 61 MPa set) against resolution, slope angle, the face's friction and the water's drag: breaking length, the
 crack's distance from the face, its time and the peak load before it (``sloping_first_break[_gf<G>][_hourglass<Z>]<T>``).
 
+``water [--depths 0.6] [--end-time 1.6] [--set KEY=VALUE]``: the first break with the water as particles
+(``sloping-structure-water`` at each depth) beside buoyancy alone (``sloping-structure``): the break, the
+loads before it and the water's share of them (``sloping_structure_water``).
+
 ``theory [--cases sloping-structure sloping-structure-31mpa]``: where beam theory puts the first break,
 quasi-static, with the water's added mass and with a flooded top (:mod:`icesph.cases.sloping_structure.theory`;
 seconds, no run) (``sloping_theory``).
@@ -139,6 +143,60 @@ def first_break(spacings, angles, results: Path, runs: Path, device: str = "cpu"
          "peak H before it [N/m]", "Croasdale H_B [N/m]", "wall [s]"], rows, csv=True)
 
 
+#: the water variant of the 61 MPa set (water as particles)
+WATER_CASE = "sloping-structure-water"
+
+
+def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: float = 1.6, overrides=()) -> Path:
+    """The first break with the water as particles (``sloping-structure-water`` at each of ``depths`` [m])
+    beside the same ice, structure and speed on buoyancy alone (``sloping-structure``), each run to
+    ``end_time`` [s]: the first break's time, length and the crack's distance from the face, the peak and
+    mean horizontal load before it (the mean from the first contact, where H first exceeds a hundredth of
+    its peak), the water's own share of that mean on the structure (``structure_water_fx``), Croasdale's
+    breaking term, the model test's length, and each run's particles and wall time."""
+    import numpy as np
+
+    rows, cfg = [], None
+    variants = [(CASE, None)] + [(WATER_CASE, d) for d in depths]
+    for case, depth in variants:
+        settings = list(overrides) + [f"time.end_time={end_time}", f"time.snapshot_interval={end_time}"]
+        settings += [] if depth is None else [f"water.depth={depth}"]
+        cfg = load_case(case, settings)
+        label = f"t{end_time:g}" + ("" if depth is None else f"_depth{depth:g}")
+        res = completed_run(cfg, runs / case / label, device=device)
+        events = ss.breaking_events(res.series, cfg)
+        nan = float("nan")
+        first = events[0] if events else {"time": nan, "length": nan, "distance": nan}
+        t = np.asarray(res.series["time"], dtype=float)
+        h = -np.asarray(res.series["structure_fx"], dtype=float)
+        before = t <= first["time"] if events else np.ones(len(t), dtype=bool)
+        peak = float(np.max(h[before])) if before.any() else nan
+        started = before & (h > 0.01 * peak)
+        window = before & (t >= t[np.argmax(started)]) if started.any() else before
+        mean = float(np.mean(h[window])) if window.any() else nan
+        if "structure_water_fx" in res.series:
+            water_share = float(np.mean(-np.asarray(res.series["structure_water_fx"], dtype=float)[window]))
+        else:
+            water_share = nan
+        rows.append(["buoyancy (Eq. 11)" if depth is None else "particles", nan if depth is None else depth,
+                     first["time"], first["length"], first["distance"], first["length"] / ss.characteristic(cfg),
+                     cfg.setup.reference_breaking_length, peak, mean, water_share, ss.croasdale_breaking_load(cfg),
+                     res.summary["particles"] if "particles" in res.summary else nan, res.summary["wall_seconds"]])
+    return write_table(
+        results / "sloping_structure_water.md",
+        "The first break of level ice against the downward sloping structure (E = 61 MPa, H = 0.04 m, "
+        f"V = {cfg.setup.speed:g} m/s, dx = H/4), with the water by buoyancy alone (the shipped case "
+        "sloping-structure: Eq. 11 and the dry top) and as particles (sloping-structure-water: weakly compressible "
+        f"SPH at the ice's spacing, the tank's depth as given), run to {end_time:g} s. H: the horizontal load on the "
+        "structure, the ice's and (with water as particles) the water's; its mean from the first contact to the "
+        "break; the water's share: the water's own load on the structure over the same time. Croasdale's "
+        "breaking term and the model test's 253 mm are the references of the shipped check."
+        + (f" Set: {', '.join(overrides)}." if overrides else ""),
+        ["water", "depth [m]", "first break time [s]", "breaking length [m]", "crack from the face [m]",
+         "length / l_c", "model test [m]", "peak H before it [N/m]", "mean H before it [N/m]",
+         "of which the water's [N/m]", "Croasdale H_B [N/m]", "particles", "wall [s]"], rows, csv=True)
+
+
 def theory(cases, results: Path) -> Path:
     """Where beam theory puts the first break against the sloping structure, quasi-static, with the water's
     added mass, and with a flooded top (:mod:`icesph.cases.sloping_structure.theory`), for the shipped
@@ -197,6 +255,13 @@ STUDIES = [
           lambda a: first_break(a.spacings, a.angles, a.results, a.runs, a.device, a.case, a.fracture_energy,
                                 a.hourglass, a.frictions, a.tag, a.end_time, a.set, a.drags),
           "runs/sloping-first-break"),
+    Study("water", "the first break with water as particles beside buoyancy alone",
+          lambda p: (p.add_argument("--depths", nargs="+", type=float, default=[0.6],
+                                    help="the water's depths [m] (default the case's 0.6)"),
+                     p.add_argument("--end-time", type=float, default=1.6, help="simulated time [s] (default 1.6)"),
+                     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                                    help="a case setting for every run")),
+          lambda a: water(a.depths, a.results, a.runs, a.device, a.end_time, a.set), "runs/sloping-structure-water"),
     Study("theory", "where beam theory puts the first break (no run)",
           lambda p: p.add_argument("--cases", nargs="+", default=SETS, help="the cases (default: both shipped sets)"),
           lambda a: theory(a.cases, a.results), "runs"),

@@ -148,3 +148,32 @@ def test_the_slope_in_water_refuses_a_tank_that_would_spoil_it_in_one_line(overr
     with pytest.raises(CaseError) as e:
         Simulation(load_case("sloping-structure-water", override))
     assert words in str(e.value) and "\n" not in str(e.value).strip(), str(e.value)
+
+
+def test_the_leak_count_takes_a_shaped_body_s_inside_from_its_shape():
+    # the structure is a parallelogram shell: water just below its acute rear corner is outside (the corner
+    # particle's normal is the rear face's, which the normal test read as water behind the face: 2 false
+    # leaks at t = 0), water in the shell's band is inside, and so it is after the structure has moved on by
+    # 5 cm with the point carried along
+    from icesph.run import Simulation
+
+    sim = Simulation(load_case("sloping-structure-water"))
+    x = sim.state.particle_x.numpy().astype(float)
+    nb, ns = sim.model.body_end, sim.model.solid_count
+    assert sim.diagnostics.water_leaks(x) == 0
+
+    structure = ns + np.nonzero(sim.diagnostics._body_of == [b.name for b in sim.model.bodies].index("structure"))[0]
+
+    def leaks_with(point, shift=0.0):
+        y = x.copy()
+        y[structure, 0] += shift
+        y[nb, :2] = point
+        return sim.diagnostics.water_leaks(y)
+
+    assert leaks_with((-0.395, -0.305)) == 0  # under the corner
+    assert leaks_with((-0.15, -0.1)) == 1  # inside: at y = -0.1 the structure spans -0.2 < x < -0.1
+    # moved 5 cm into the water, the structure holds the water it moved over; a point inside it where it now
+    # is adds one leak to those, a point where it was (and is no more) none
+    moved = leaks_with((1.5, -0.5), shift=0.05)
+    assert moved > 0
+    assert leaks_with((-0.10, -0.1), shift=0.05) == moved + 1 and leaks_with((-0.19, -0.1), shift=0.05) == moved

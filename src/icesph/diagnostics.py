@@ -319,9 +319,12 @@ class Diagnostics:
 
     def water_leaks(self, x: np.ndarray) -> int:
         """The water particles that have passed through a wall, a body or the ice (x: every particle's
-        position): outside the tank's inner box by more than half its walls' spacing; behind the outermost
-        particle of another body (against its normal; within half a spacing of one without a normal); or
-        inside the ice (:func:`_inside_ice`)."""
+        position): outside the tank's inner box by more than half its walls' spacing; inside the shape of a
+        body that has one (a hull, a structure: the shape carried with the body's translation since t = 0);
+        behind the outermost particle of another body (against its normal; within half a spacing of one
+        without a normal); or inside the ice (:func:`_inside_ice`). (The normal test of a shaped body called
+        water under a structure's acute corner inside it, the corner particle's normal being the other
+        face's.)"""
         from scipy.spatial import cKDTree
 
         m, tank = self.model, self.water.get("tank")
@@ -336,6 +339,20 @@ class Diagnostics:
         others = np.ones(nb - ns, dtype=bool)
         if tank is not None:
             others &= self._body_of != tank["index"]
+        shapes = tank.get("shapes", {}) if tank is not None else {}
+        x0 = m.host["x0"][ns:nb]
+        for b, shape in shapes.items():
+            mine = np.nonzero(self._body_of == b)[0]
+            if not len(mine):
+                continue
+            others[mine] = False
+            shift = x[ns + mine[0]].astype(np.float64) - x0[mine[0]]  # the body's translation since t = 0
+            xb = x[ns:nb][mine].astype(np.float64)
+            near = cKDTree(xb).query(xw, k=1, distance_upper_bound=2.0 * dx)[0] < np.inf
+            if near.any():
+                inside = np.zeros(len(xw), dtype=bool)
+                inside[near] = np.asarray(shape.depth(xw[near] - shift, m.dim)) > 0.0
+                leaked |= inside
         if others.any():
             xb = x[ns:nb][others].astype(np.float64)
             nrm = m.host["normal"][ns:nb][others]

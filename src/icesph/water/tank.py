@@ -201,7 +201,8 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
     the case's own particles and bodies (module text); ``laid``: the water's positions (k, 3) where the case
     lays out its own (on the water's lattice), else the tank is filled; ``velocity``: the water's velocity at
     t = 0 (k, 3) [m/s] as a function of its positions (k, 3) [m] (None: at rest). Returns what the run reports of it
-    (counts and spacings). One-line CaseErrors name the key."""
+    (counts and spacings) and the bodies' shapes by body index (``shapes``: the leak count's inside test).
+    One-line CaseErrors name the key."""
     w = cfg.water
     dim = builder.dim
     horiz, up = _axes(dim)
@@ -284,9 +285,10 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
 
     walls, normals = _tank_walls(w, dxw, dim, layers)
     index = builder.add_body(Body(name=TANK), walls, normals, spacing=dxw)
+    shapes = {b: sh for b, sh in enumerate(builder.body_shapes) if sh is not None}
     return {"water_particles": len(water), "water_spacing": dxw, "tank_particles": len(walls), "tank_layers": layers,
             "axes": horiz, "spans": [tuple(sp) for sp in spans], "up": up, "bottom": bottom, "index": index,
-            "spacing": dxw}
+            "spacing": dxw, "shapes": shapes}
 
 
 def thin_ice_note(model, gravity) -> str | None:

@@ -147,13 +147,32 @@ def first_break(spacings, angles, results: Path, runs: Path, device: str = "cpu"
 WATER_CASE = "sloping-structure-water"
 
 
+def leaks_at_end(cfg, run_dir: Path) -> float:
+    """The water particles inside the ice, a body or a wall in the run's last snapshot, by the leak count of
+    this version (:meth:`icesph.diagnostics.Diagnostics.water_leaks`, with the model built again from the
+    case); nan without water particles or snapshots."""
+    import h5py
+    import numpy as np
+
+    from ...run import Simulation
+
+    snaps = sorted((Path(run_dir) / "snapshots").glob("snap_*.h5"))
+    if cfg.water is None or cfg.water.model != "particles" or not snaps:
+        return float("nan")
+    with h5py.File(snaps[-1], "r") as h:
+        x = np.concatenate([h["position"][:], h["water/position"][:]])
+    return float(Simulation(cfg, "cpu").diagnostics.water_leaks(x))
+
+
 def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: float = 1.6, overrides=()) -> Path:
     """The first break with the water as particles (``sloping-structure-water`` at each of ``depths`` [m])
     beside the same ice, structure and speed on buoyancy alone (``sloping-structure``), each run to
     ``end_time`` [s]: the first break's time, length and the crack's distance from the face, the peak and
     mean horizontal load before it (the mean from the first contact, where H first exceeds a hundredth of
     its peak), the water's own share of that mean on the structure (``structure_water_fx``), Croasdale's
-    breaking term, the model test's length, and each run's particles and wall time."""
+    breaking term, the model test's length, the most water particles inside the ice or a wall at any output
+    as the run counted them and in its last snapshot as this version counts them (a leak is a failure), and
+    each run's particles and wall time."""
     import numpy as np
 
     rows, cfg = [], None
@@ -178,10 +197,13 @@ def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: floa
             water_share = float(np.mean(-np.asarray(res.series["structure_water_fx"], dtype=float)[window]))
         else:
             water_share = nan
+        leaks = float(np.max(res.series["water_leaks"])) if "water_leaks" in res.series else nan
+        end_leaks = leaks_at_end(cfg, runs / case / label)
         rows.append(["buoyancy (Eq. 11)" if depth is None else "particles", nan if depth is None else depth,
                      first["time"], first["length"], first["distance"], first["length"] / ss.characteristic(cfg),
                      cfg.setup.reference_breaking_length, peak, mean, water_share, ss.croasdale_breaking_load(cfg),
-                     res.summary["particles"] if "particles" in res.summary else nan, res.summary["wall_seconds"]])
+                     leaks, end_leaks, res.summary["particles"] if "particles" in res.summary else nan,
+                     res.summary["wall_seconds"]])
     return write_table(
         results / "sloping_structure_water.md",
         "The first break of level ice against the downward sloping structure (E = 61 MPa, H = 0.04 m, "
@@ -194,7 +216,8 @@ def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: floa
         + (f" Set: {', '.join(overrides)}." if overrides else ""),
         ["water", "depth [m]", "first break time [s]", "breaking length [m]", "crack from the face [m]",
          "length / l_c", "model test [m]", "peak H before it [N/m]", "mean H before it [N/m]",
-         "of which the water's [N/m]", "Croasdale H_B [N/m]", "particles", "wall [s]"], rows, csv=True)
+         "of which the water's [N/m]", "Croasdale H_B [N/m]", "most leaks at an output (the run's count)",
+         "leaks at the end (this version's count)", "particles", "wall [s]"], rows, csv=True)
 
 
 def theory(cases, results: Path) -> Path:

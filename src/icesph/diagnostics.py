@@ -320,7 +320,8 @@ class Diagnostics:
     def water_leaks(self, x: np.ndarray) -> int:
         """The water particles that have passed through a wall, a body or the ice (x: every particle's
         position): outside the tank's inner box by more than half its walls' spacing; inside the shape of a
-        body that has one (a hull, a structure: the shape carried with the body's translation since t = 0);
+        body that has one (a hull, a structure: the shape carried with the body's translation since t = 0)
+        deeper than its outermost particles' centres, half a spacing;
         behind the outermost particle of another body (against its normal; within half a spacing of one
         without a normal); or inside the ice (:func:`_inside_ice`). (The normal test of a shaped body called
         water under a structure's acute corner inside it, the corner particle's normal being the other
@@ -351,7 +352,9 @@ class Diagnostics:
             near = cKDTree(xb).query(xw, k=1, distance_upper_bound=2.0 * dx)[0] < np.inf
             if near.any():
                 inside = np.zeros(len(xw), dtype=bool)
-                inside[near] = np.asarray(shape.depth(xw[near] - shift, m.dim)) > 0.0
+                # past the outermost layer's centres, half a spacing in: nearer the surface, a particle pressed
+                # against the body from outside (as for the ice: _inside_ice)
+                inside[near] = np.asarray(shape.depth(xw[near] - shift, m.dim)) > 0.5 * dx
                 leaked |= inside
         if others.any():
             xb = x[ns:nb][others].astype(np.float64)

@@ -23,6 +23,7 @@ seconds, no run) (``sloping_theory``).
 from __future__ import annotations
 
 import itertools
+import math
 from pathlib import Path
 
 from ...config import load_case
@@ -165,7 +166,9 @@ def leaks_at_end(cfg, run_dir: Path) -> float:
 
 
 def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: float = 1.6, overrides=()) -> Path:
-    """The first break with the water as particles (``sloping-structure-water`` at each of ``depths`` [m])
+    """The first break with the water as particles (``sloping-structure-water`` at each of ``depths`` [m],
+    with the case's sound speed, or 10.5 sqrt(2 g d) where a deeper tank needs more than the case's for its
+    check on c_0)
     beside the same ice, structure and speed on buoyancy alone (``sloping-structure``), each run to
     ``end_time`` [s]: the first break's time, length and the crack's distance from the face, the peak and
     mean horizontal load before it (the mean from the first contact, where H first exceeds a hundredth of
@@ -179,7 +182,12 @@ def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: floa
     variants = [(CASE, None)] + [(WATER_CASE, d) for d in depths]
     for case, depth in variants:
         settings = list(overrides) + [f"time.end_time={end_time}", f"time.snapshot_interval={end_time}"]
-        settings += [] if depth is None else [f"water.depth={depth}"]
+        if depth is not None:
+            # the case's sound speed where it meets the bound 10 sqrt(2 g d), else 10.5 sqrt(2 g d) rounded up
+            c0 = read_case_table(case)[0]["water"]["sound_speed"]
+            if c0 < 10.0 * math.sqrt(2.0 * 9.81 * depth):
+                c0 = math.ceil(10.5 * math.sqrt(2.0 * 9.81 * depth))
+            settings += [f"water.depth={depth}", f"water.sound_speed={c0:g}"]
         cfg = load_case(case, settings)
         label = f"t{end_time:g}" + ("" if depth is None else f"_depth{depth:g}")
         res = completed_run(cfg, runs / case / label, device=device)
@@ -200,6 +208,7 @@ def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: floa
         leaks = float(np.max(res.series["water_leaks"])) if "water_leaks" in res.series else nan
         end_leaks = leaks_at_end(cfg, runs / case / label)
         rows.append(["buoyancy (Eq. 11)" if depth is None else "particles", nan if depth is None else depth,
+                     nan if depth is None else cfg.water.sound_speed,
                      first["time"], first["length"], first["distance"], first["length"] / ss.characteristic(cfg),
                      cfg.setup.reference_breaking_length, peak, mean, water_share, ss.croasdale_breaking_load(cfg),
                      leaks, end_leaks, res.summary["particles"] if "particles" in res.summary else nan,
@@ -214,7 +223,7 @@ def water(depths, results: Path, runs: Path, device: str = "cpu", end_time: floa
         "break; the water's share: the water's own load on the structure over the same time. Croasdale's "
         "breaking term and the model test's 253 mm are the references of the shipped check."
         + (f" Set: {', '.join(overrides)}." if overrides else ""),
-        ["water", "depth [m]", "first break time [s]", "breaking length [m]", "crack from the face [m]",
+        ["water", "depth [m]", "sound speed [m/s]", "first break time [s]", "breaking length [m]", "crack from the face [m]",
          "length / l_c", "model test [m]", "peak H before it [N/m]", "mean H before it [N/m]",
          "of which the water's [N/m]", "Croasdale H_B [N/m]", "most leaks at an output (the run's count)",
          "leaks at the end (this version's count)", "particles", "wall [s]"], rows, csv=True)

@@ -259,6 +259,36 @@ def _coarse_water_wave(texts: list[str]) -> list[tuple[str, float]]:
             if r["L [m]"] == "1" and r["water's dx / ice's"] == "2" and r["other"] == "-"]
 
 
+def _length(length: float, ref: float) -> str:
+    return "no break in the run" if length != length else f"{length:.4g} m ({pct(length / ref - 1.0)})"
+
+
+def _slope_water(texts: list[str]) -> tuple[float, float, float, float, float, str, str]:
+    """(first breaking length with water as particles at the shallower depth, the same at the deeper one,
+    on buoyancy alone, the model test's, the most leaks at the end of a water run, the two depths) from
+    docs/results/sloping_structure_water.md."""
+    rows = md_rows(texts[0], "water")
+    dry = next(r for r in rows if r["water"].startswith("buoyancy"))
+    wet = sorted((r for r in rows if r["water"] == "particles"), key=lambda r: float(r["depth [m]"]))
+    leaks = max(float(r["leaks at the end (this version's count)"]) for r in wet)
+    return (float(wet[0]["breaking length [m]"]), float(wet[-1]["breaking length [m]"]),
+            float(dry["breaking length [m]"]), float(dry["model test [m]"]), leaks, wet[0]["depth [m]"],
+            wet[-1]["depth [m]"])
+
+
+def _icebreaker_water(texts: list[str]) -> tuple[float, float, float, float]:
+    """The ranges over the reduced icebreakers and precisions of the particles and the step time with water
+    as particles over without, from benchmarks/results/icebreaker_water.md."""
+    text = texts[0]
+    start = text.find("| case | precision | particles, water over dry")
+    if start < 0:
+        raise ResultFileError("no table of water over dry in icebreaker_water.md")
+    ratios = md_rows(text[start:], "case")
+    parts = [float(r["particles, water over dry"]) for r in ratios]
+    steps = [float(r["step time, water over dry"]) for r in ratios]
+    return min(parts), max(parts), min(steps), max(steps)
+
+
 def _memory(texts: list[str]) -> tuple[float, float]:
     total = next(r for r in md_rows(texts[0], "") if r[""] == "total")
     return float(total["cells, float32 [B/particle]"]), float(total["list, float32 [B/particle]"])
@@ -313,6 +343,13 @@ ROWS: list[Row] = [
     Row("Sloping structure, 31 MPa", _V + "sloping-structure.md", "Croasdale's breaking load H_B",
         "mean load per breaking cycle", ("docs/results/sloping-structure-31mpa/check.txt",),
         check_txt("mean cycle load H [N/m]", show=lambda r: f"{r.measured:.3g} N/m = {r.ratio:.2f} x H_B")),
+    Row("Sloping structure on water, 61 MPa", _V + "sloping-structure.md", "model test (Lu et al. 2013)",
+        "first breaking length, water as particles (buoyancy alone beside it); leaks",
+        ("docs/results/sloping_structure_water.md",),
+        study(_slope_water, show=lambda v: f"{v[5]} m deep: {_length(v[0], v[3])}; {v[6]} m deep: {_length(v[1], v[3])}; "
+                                          f"buoyancy {v[2]:.4g} m; {v[4]:g} leaks at the end",
+              target="within 17% of 0.253 m; no leak",
+              within=lambda v: abs(v[0] / v[3] - 1.0) < 0.174 and abs(v[1] / v[3] - 1.0) < 0.174 and v[4] == 0)),
     Row("3D floating plate", _V + "3d.md", "Mindlin plate on a Winkler foundation", "deflection at 0, l, 2l",
         ("docs/results/floating-plate/check.txt",),
         check_txt("w(0) against Mindlin plate [m]", "w(l) against Mindlin plate [m]",
@@ -404,6 +441,11 @@ ROWS: list[Row] = [
         "dam break: PySPH's time over icesph's; fronts", ("benchmarks/results/dambreak.md",),
         study(_dambreak, show=lambda v: f"{v[0]:g} times; fronts {v[1]} (PySPH {v[2]})",
               target="10 times or more, front no worse", within=lambda v: v[0] >= 10.0)),
+    Row("Speed, CPU, icebreaker in water", "benchmarks/results/README.md", "the same case on buoyancy alone",
+        "reduced icebreakers, water 0.7 m deep: particles and step time over dry", ("benchmarks/results/icebreaker_water.md",),
+        study(_icebreaker_water, show=lambda v: f"particles x{v[0]:g} to {v[1]:g}, step x{v[2]:g} to {v[3]:g}",
+              target="a water particle no dearer than an ice one (step time x particles or less)",
+              within=lambda v: v[3] <= v[0])),
     Row("Memory", "benchmarks/results/README.md", "-", "3D ice, float32, bytes per particle",
         ("benchmarks/results/memory.md",),
         study(_memory, show=lambda v: f"{v[0]:g} B (cell walk); {v[1]:g} B (list)", target="300 B or less",

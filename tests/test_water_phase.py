@@ -67,21 +67,22 @@ def test_a_body_too_thin_for_the_water_s_kernel_is_refused():
 
 
 def test_no_water_is_laid_inside_a_hollow_body():
-    # a box 0.4 m x 0.14 m under the sheet, a shell of 4 layers round an empty inside 0.32 m x 0.06 m (a hull, a
-    # structure): the water fills the tank round it and leaves its inside empty, where 32 x 6 = 192 of its cells
-    # would fit (water in a hull would be carried with it, as dead weight its wall never lets go). The box
-    # takes from the tank its own area and at most a gap of one and a half spacings round it.
+    # a box 0.4 m x 0.12 m under the sheet, a shell of 4 layers round an empty inside 0.32 m x 0.04 m (a hull, a
+    # structure): the water fills the tank round it, under it too (0.03 m, three cells), and leaves its inside
+    # empty, where 32 x 4 = 128 of its cells would fit (water in a hull would be carried with it, as dead weight
+    # its wall never lets go). The box takes from the tank its own area and at most a gap of one and a half
+    # spacings round it.
     from icesph.bodies.shapes import Box
 
     quick = list(case_module("floating-beam").QUICKS["floating-beam-water"])
-    body = ['bodies=[{name = "box", layers = 4, shape = {type = "box", lo = [-0.2, -0.19, 0.0], '
+    body = ['bodies=[{name = "box", layers = 4, shape = {type = "box", lo = [-0.2, -0.17, 0.0], '
             'hi = [0.2, -0.05, 0.0]}}]']
     sim = Simulation(load_case("floating-beam-water", quick + body))
     x = sim.state.particle_x.numpy()[sim.model.water.start:sim.model.water.end].astype(float)
-    assert int(np.sum(Box((-0.16, -0.15, 0.0), (0.16, -0.09, 0.0)).depth(x, 2) > 0.0)) == 0
+    assert int(np.sum(Box((-0.16, -0.13, 0.0), (0.16, -0.09, 0.0)).depth(x, 2) > 0.0)) == 0
     dxw = sim.tank["water_spacing"]
     taken = Simulation(load_case("floating-beam-water", quick)).tank["water_particles"] - sim.tank["water_particles"]
-    assert 0.4 * 0.14 <= taken * dxw**2 * (1 + 1e-9) <= (0.4 + 3 * dxw) * (0.14 + 3 * dxw), taken
+    assert 0.4 * 0.12 <= taken * dxw**2 * (1 + 1e-9) <= (0.4 + 3 * dxw) * (0.12 + 3 * dxw), taken
 
 
 def test_the_case_s_water_may_not_overlap_a_body():

@@ -107,7 +107,7 @@ def neighbour_counts(spec) -> dict:
                        for i in np.nonzero(inner)[0]])
     from icesph.integration.solver import NEIGHBOR_MARGIN
 
-    if not spec.options.max_neighbors:  # the solver's rule (neighbor_capacity) on this lattice
+    if not spec.options.max_neighbors:  # the solver's rule (neighbor_capacities) on this lattice
         width = min(width, int(math.ceil(NEIGHBOR_MARGIN * int(count.max()) / 8.0) * 8))
     return {"listed": float(listed), "support": float(support), "per_cell": float((reach / dx) ** 3),
             "width": int(width), "table_slots_per_particle": float(nl.table_size / len(x))}

@@ -58,6 +58,23 @@ def test_a_shell_for_the_water_fills_its_depth_with_coarse_layers(dim):
     assert depth0 == pytest.approx(3 * dx) and len(x0) == len(shape_particles(box, dx, dim, 3)) and np.all(sp0 == dx)
 
 
+def test_each_body_particle_weighs_its_own_cell():
+    # a shell with fine and coarse layers: each dummy particle's mass is the density times its own cell, so the
+    # water's kernel sums (volume m / rho) see the coarse layers at eight times a fine particle's volume in 3D
+    from icesph.bodies import shell_particles
+
+    dx, dxw = 0.02, 0.04
+    box = Box((0.0, 0.0, 0.0), (0.6, 0.4, 0.4))
+    x, sp, _ = shell_particles(box, dx, 3, 3, 0.16, dxw)
+    mat = LinearElastic(density=900.0, youngs_modulus=1e6, poisson_ratio=0.3)
+    b = ModelBuilder(dim=3, spacing=dx, h_over_dx=1.3, material=mat)
+    b.add_solid(lattice_box([1.0, 0.0, 0.0], [1.1, 0.1, 0.1], dx, 3))
+    b.add_body(Body(name="shell"), x, spacing=sp)
+    model, _ = b.finalize(device="cpu")
+    mass = model.host["mass"][model.solid_count:model.body_end]
+    assert np.allclose(mass, 900.0 * sp**3) and set(np.round(mass / (900.0 * dx**3), 9)) == {1.0, 8.0}
+
+
 def test_motion_history_moves_the_body_exactly():
     # A body following v(t) = ramp to -V over t_r then hold: its particles must sit at x0 + u(t) with
     # u = -V (t - t_r / 2) after the ramp (the mid-step velocity integrates a linear ramp exactly).

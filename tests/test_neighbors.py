@@ -71,7 +71,7 @@ def test_overflow_is_reported(device):
 
 @pytest.mark.parametrize("dim", [2, 3])
 def test_peak_count_is_the_brute_force_maximum(dim, device):
-    # the neighbour table's width comes from this count (icesph.integration.solver.neighbor_capacity)
+    # the neighbour table's width comes from this count (icesph.integration.solver.neighbor_capacities)
     rng = np.random.default_rng(11 + dim)
     n = 1200
     x = np.zeros((n, 3))

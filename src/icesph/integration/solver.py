@@ -54,7 +54,7 @@ from ..types import vec_type
 from ..water.buoyancy import Water, up_axis
 from .launcher import LaunchPlan
 
-__all__ = ["FluidOptions", "NeighborTableTooLarge", "Solver", "SolverOptions", "neighbor_capacity", "neighbor_capacities", "run_features",
+__all__ = ["FluidOptions", "NeighborTableTooLarge", "Solver", "SolverOptions", "neighbor_capacities", "run_features",
            "stable_time_step", "step_kernels"]
 
 
@@ -82,7 +82,7 @@ class SolverOptions:
     xsph_epsilon: XSPH epsilon-bar (paper: 0.1); velocity_gradient: "sph" (the SPH gradient, kernel-corrected when
     kernel_correction is on: with the corrected Eq. 6 it forms the variationally consistent pair) or "sfdi"
     (paper Eq. 8); gravity [m/s^2];
-    max_neighbors: capacity of each particle's neighbour list (None: from the model, :func:`neighbor_capacity`);
+    max_neighbors: capacity of each particle's neighbour list (None: from the model, :func:`neighbor_capacities`);
     kernel_correction: multiply the stress terms of Eq. 6 by the kernel-gradient correction matrix;
     neighbor_skin: Verlet skin of the neighbour list, as a fraction of h (0: rebuild every step);
     water: the water the ice floats in (:class:`icesph.water.Water`; None: none), which needs gravity;
@@ -197,11 +197,6 @@ def neighbor_capacities(model: Model, options: SolverOptions) -> tuple[int, int]
     # never below the start's own peak: a table that cannot hold the layout it starts from overflows at once
     return tuple(max(min(c, int(math.ceil(NEIGHBOR_MARGIN * max(p, 1) / 8.0) * 8)), int(math.ceil(p / 8.0) * 8))
                  for c, p in zip(caps, peaks))
-
-
-def neighbor_capacity(model: Model, options: SolverOptions) -> int:
-    """The wider of the table's two row widths (:func:`neighbor_capacities`)."""
-    return max(neighbor_capacities(model, options))
 
 
 def run_features(model: Model, options: SolverOptions) -> Features:

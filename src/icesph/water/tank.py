@@ -271,17 +271,19 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
     builder.add_water(water, rho, material=fluid_material(w), spacing=dxw, volume=heights * dxw ** (dim - 1),
                       h_over_dx=w.h_over_dx, kernel=w.kernel,
                       velocity=None if velocity is None else velocity(water))
-    for k, b in enumerate(cfg.bodies):
-        if b.layers * dx < 2.0 * hw - 1e-9 * dx:
-            need = int(math.ceil(2.0 * hw / dx - 1e-9))
-            raise CaseError(f"bodies.{k}.layers = {b.layers!r}: the water's kernel reaches 2 h_w = {2.0 * hw:.4g} m into a "
-                            f"body; expected at least {need} layers of {dx:g} m")
-
-    named = {b.name for b in cfg.bodies}
+    # every shell as deep as the water's kernel reaches: a [[bodies]] table's by its layers, a case's own by
+    # the depth it gave (shell_particles deepens it to that)
+    keys = {b.name: k for k, b in enumerate(cfg.bodies)}
     for body, depth in zip(builder.bodies, builder.body_thickness):
-        if depth is not None and body.name not in named and depth < 2.0 * hw - 1e-9 * dx:
-            raise CaseError(f"setup: the body {body.name!r} is a shell {depth:.4g} m deep; the water's kernel reaches "
-                            f"2 h_w = {2.0 * hw:.4g} m into it (the case lays too few layers for its water)")
+        if depth is None or depth >= 2.0 * hw - 1e-9 * dx:
+            continue
+        if body.name in keys:
+            k = keys[body.name]
+            need = int(math.ceil(2.0 * hw / dx - 1e-9))
+            raise CaseError(f"bodies.{k}.layers = {cfg.bodies[k].layers!r}: the water's kernel reaches 2 h_w = "
+                            f"{2.0 * hw:.4g} m into a body; expected at least {need} layers of {dx:g} m")
+        raise CaseError(f"setup: the body {body.name!r} is a shell {depth:.4g} m deep; the water's kernel reaches "
+                        f"2 h_w = {2.0 * hw:.4g} m into it (the case lays too few layers for its water)")
 
     walls, normals = _tank_walls(w, dxw, dim, layers)
     index = builder.add_body(Body(name=TANK), walls, normals, spacing=dxw)

@@ -69,7 +69,7 @@ def test_each_body_particle_weighs_its_own_cell():
     mat = LinearElastic(density=900.0, youngs_modulus=1e6, poisson_ratio=0.3)
     b = ModelBuilder(dim=3, spacing=dx, h_over_dx=1.3, material=mat)
     b.add_solid(lattice_box([1.0, 0.0, 0.0], [1.1, 0.1, 0.1], dx, 3))
-    b.add_body(Body(name="shell"), x, spacing=sp)
+    b.add_body(Body(name="shell"), x, shape_normals(box, x, dx, 3), spacing=sp)
     model, _ = b.finalize(device="cpu")
     mass = model.host["mass"][model.solid_count:model.body_end]
     assert np.allclose(mass, 900.0 * sp**3) and set(np.round(mass / (900.0 * dx**3), 9)) == {1.0, 8.0}

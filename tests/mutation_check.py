@@ -43,6 +43,7 @@ BREAKING = "tests/test_icebreaker.py::test_breaking_measures_a_made_up_channel_a
 WINDOW = "tests/test_icebreaker.py::test_window_starts_when_the_bow_is_in_and_block_errors_shrink_with_noise"
 WATER_PAIRS = "tests/test_water_pairs.py"
 WATER_PHASE = "tests/test_water_phase.py"
+MULTIRATE = "tests/test_multirate.py"
 
 #: (name, term, what, file, old, new, test files in the order they are run)
 MUTATIONS = [
@@ -244,6 +245,11 @@ MUTATIONS = [
     ("eos-x2", "equation of state", "p = 2 c0^2 (rho - rho0)",
      "src/icesph/sph/fluid.py", "w.pressure[i - pr.body_end] = p.w_c0_sq * (rho_new - p.w_rho0)",
      "w.pressure[i - pr.body_end] = F(2.0) * p.w_c0_sq * (rho_new - p.w_rho0)", [WATER_PAIRS, WATER_PHASE]),
+    ("substep-held-force-dropped", "ice steps inside the water's", "the ice's steps between the water's take no water "
+     "force (none held)", "src/icesph/sph/momentum.py", "f_water = w.water_force[i]", "f_water = V()", [MULTIRATE]),
+    ("substep-mean-velocity-x2", "ice steps inside the water's", "the water sees the ice move at twice its mean velocity",
+     "src/icesph/sph/fluid.py", "vj = (out.x[j] - w.x_macro[j]) * p.w_inv_dt",
+     "vj = F(2.0) * (out.x[j] - w.x_macro[j]) * p.w_inv_dt", [MULTIRATE]),
     ("leak-behind-sign", "leak count", "a water particle in front of the ice's surface counted as inside",
      "src/icesph/diagnostics.py", "behind = np.einsum(\"ij,ij->i\", xw - ice[k], n) < 0.0",
      "behind = np.einsum(\"ij,ij->i\", xw - ice[k], n) > 0.0", [WATER_PHASE]),

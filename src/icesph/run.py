@@ -28,7 +28,8 @@ from .config.loader import resolved_toml
 from .diagnostics import Diagnostics
 from .bodies import add_bodies
 from .errors import CaseError, InstabilityError, OutputError, RunInterrupted
-from .integration import Solver, SolverOptions, stable_time_step
+from .integration import Solver, SolverOptions
+from .integration.multirate import time_steps
 from .integration.solver import NeighborTableTooLarge
 from .io.atomic import atomic_write_json, atomic_write_text
 from .io.checkpoint import CHECKPOINT, read_checkpoint, write_checkpoint
@@ -129,13 +130,16 @@ class Simulation:
         self.case = case_module(cfg.setup.kind)
         self.model, velocity, self.build, self.tank = self._build(cfg, self.device)
         self.options = solver_options(cfg)
-        water_cfl = self.options.fluid.cfl if self.options.fluid is not None else 0.25
-        self.dt = stable_time_step(self.model, self.options.cfl, float(np.abs(velocity).max(initial=0.0)), water_cfl)
+        fluid = self.options.fluid
+        water_cfl, substeps = (fluid.cfl, fluid.ice_substeps) if fluid is not None else (0.25, 1)
+        #: the step [s], and the ice's steps within it (:mod:`icesph.integration.multirate`; 1: one step for all)
+        self.dt, self.substeps = time_steps(self.model, self.options.cfl, float(np.abs(velocity).max(initial=0.0)),
+                                            water_cfl, substeps)
         if not (math.isfinite(self.dt) and self.dt > 0 and cfg.time.end_time / self.dt < 2**62):
             raise CaseError(f"the time step is {self.dt!r} s for an end time of {cfg.time.end_time!r} s: check "
                             f"material.youngs_modulus, material.density and numerics.spacing")
         try:
-            self.solver = Solver(self.model, self.options, self.dt)
+            self.solver = Solver(self.model, self.options, self.dt, self.substeps)
         except NeighborTableTooLarge as e:
             raise CaseError(
                 f"numerics.neighbor_search = 'list': {e}; expected a table within half of that. Set "
@@ -247,7 +251,8 @@ class Simulation:
         return out
 
     def checkpoint_meta(self) -> dict:
-        return {"step": self.step_count, "dt": self.dt, "last_sample_time": self.diagnostics.last_sample_time,
+        return {"step": self.step_count, "dt": self.dt, "ice_substeps": self.substeps,
+                "last_sample_time": self.diagnostics.last_sample_time,
                 "particles": self.model.particle_count, "ice_impulse_since": self.diagnostics.impulse_since}
 
     def restore(self, arrays: dict, meta: dict) -> None:
@@ -257,6 +262,9 @@ class Simulation:
                 f"the checkpoint does not belong to this case: {int(meta['particles'])} particles and "
                 f"dt = {float(meta['dt'])!r} s, the case has {self.model.particle_count} and {self.dt!r} s"
             )
+        if int(meta.get("ice_substeps", 1)) != self.substeps:  # the ice's steps within the water's
+            raise OutputError(f"the checkpoint was written with the ice's {int(meta.get('ice_substeps', 1))} steps "
+                              f"within each of the water's, the case takes {self.substeps} (water.ice_substeps)")
         carried = self.solver.carried()
         # an array that a checkpoint lacks is fine where this run holds one element only (nothing to restore)
         missing = sorted(k for k in set(carried) - set(arrays) if carried[k].size > 1)
@@ -454,7 +462,8 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
     summary = {
         "status": "running", "case": cfg.case.name, "icesph_version": __version__, "device": sim.device,
         "precision": cfg.numerics.precision, "particles": model.particle_count,
-        "solid_particles": model.solid_count, "dt": dt, "steps": 0, "end_time": t_cfg.end_time,
+        "solid_particles": model.solid_count, "dt": dt, "ice_substeps": sim.substeps, "steps": 0,
+        "end_time": t_cfg.end_time,
     }
     columns = ["time", "step", "dt"] + sim.diagnostics.columns()
     nb = model.body_end
@@ -495,8 +504,9 @@ def run_case(cfg, out_dir: str | Path, *, device: str = "cpu", overwrite: bool =
         progress = sys.stderr.isatty()
     report_gap = None if progress else report_gap
     verb = f"resuming at step {sim.step_count} (t = {sim.time:.6g} s)" if resume else "starting"
+    within = f" (the ice's {sim.substeps} steps within each)" if sim.substeps > 1 else ""
     log(f"icesph {__version__}: case {cfg.case.name!r}, {model.particle_count} particles "
-        f"({model.solid_count} solid), dt = {dt:.4g} s, {total} steps, device {sim.device}; {verb}")
+        f"({model.solid_count} solid), dt = {dt:.4g} s{within}, {total} steps, device {sim.device}; {verb}")
     thin = thin_ice_note(model, cfg.physics.gravity)
     if thin:
         log(thin)

@@ -49,7 +49,7 @@ def body_impulse_kernel(f: Features):
     contact_normal = contact_normal_func(F)
     water_pair = water_pair_func(F, f.water_kernel, f.multires)
     wall_pressure = wall_pressure_func(F)
-    artificial, friction_on, water = f.artificial, f.friction, f.water
+    artificial, friction_on, water, substep = f.artificial, f.friction, f.water, f.substep
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
 
@@ -92,6 +92,9 @@ def body_impulse_kernel(f: Features):
                     continue
                 if wp.static(water):
                     if j >= pr.body_end:
+                        if wp.static(substep):
+                            if p.water_pairs == 0:
+                                continue  # an ice step between the water's: the water's load comes at its step
                         rhoj = out.rho[j]
                         xij = xi - out.x[j]
                         pj = w.pressure[j - pr.body_end]
@@ -122,6 +125,6 @@ def body_impulse_kernel(f: Features):
                 acc += fij
         w.body_impulse[i - solid_count] = w.body_impulse[i - solid_count] + (p.dt * mi) * acc
         if wp.static(water):
-            w.water_impulse[i] = w.water_impulse[i] + p.dt * f_water
+            w.water_impulse[i] = w.water_impulse[i] + p.water_dt * f_water
 
     return body_impulse

@@ -9,7 +9,7 @@ from __future__ import annotations
 import functools
 from typing import Annotated, Literal, Union
 
-from pydantic import Discriminator, Field, PrivateAttr, Tag, model_validator
+from pydantic import Discriminator, Field, PrivateAttr, Tag, field_validator, model_validator
 
 from ..bodies.hull import HullParameters
 from ..cases.registry import setup_kinds, setup_model
@@ -327,6 +327,17 @@ class WaterParticlesConfig(Strict):
     settling_rate: float = Field(0.0, ge=0, le=1.0e6, description="a relaxation of every water particle's velocity "
                                  "at this rate [1/s] until settling_time, to reach a static state (0: none)")
     settling_time: float = Field(0.0, ge=0, le=1.0e6, description="the settling ends at this time [s]")
+    ice_substeps: Literal["auto"] | Annotated[int, Field(ge=1, le=64)] = Field(
+        1, description="the ice's steps within one of the water's [-]: 1 (one step for both, the shorter), a number, "
+        "or \"auto\" (as many as fit into the water's step); the water's load on the ice is held between the water's "
+        "steps (icesph.integration.multirate)")
+
+    @field_validator("ice_substeps", mode="before")
+    @classmethod
+    def _substeps(cls, value):
+        if value == "auto" or (isinstance(value, int) and not isinstance(value, bool) and 1 <= value <= 64):
+            return value
+        raise ValueError(f"water.ice_substeps = {value!r}: expected \"auto\" or a whole number from 1 to 64")
 
     @model_validator(mode="after")
     def _tank(self):

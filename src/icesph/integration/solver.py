@@ -18,8 +18,9 @@ Given :math:`x^n, v^n, a^n, \rho^n, \sigma^n` (``state_in``), one step computes
 Water particles take the same steps in passes of their own (:mod:`icesph.sph.fluid`): their positions,
 density and pressure after step 2, what the walls and the ice show them (Adami et al.'s pressure) in steps
 5 and 6, their momentum after the ice's, which has formed the ice's wall pressure, and the water's load
-on the bodies with the ice's. One time step serves every phase: the smallest of the ice's and the water's
-(:func:`stable_time_step`).
+on the bodies with the ice's. One time step serves every phase, the smallest of the ice's and the water's
+(:func:`stable_time_step`), unless the ice takes several steps within each of the water's
+(:mod:`icesph.integration.multirate`): one :meth:`Solver.step` is then the water's step, made of the ice's.
 
 For a linear elastic solid this is the Störmer-Verlet scheme: second order and symplectic (the energy test
 checks that). Taking the rates on the mid-step separations is what keeps the strain second order too: on the
@@ -53,9 +54,10 @@ from ..state import Model, State, fields_struct
 from ..types import vec_type
 from ..water.buoyancy import Water, up_axis
 from .launcher import LaunchPlan
+from .multirate import macro_start_kernel, time_steps, water_carry_kernel
 
 __all__ = ["FluidOptions", "NeighborTableTooLarge", "Solver", "SolverOptions", "neighbor_capacities", "run_features",
-           "stable_time_step", "step_kernels"]
+           "stable_time_step", "step_kernels", "time_steps"]
 
 
 class NeighborTableTooLarge(MemoryError):
@@ -118,7 +120,8 @@ class FluidOptions:
     cfl: Courant number on the water's sound speed [-]; damping_x: the inner edges (lo, hi) of the damping
     zones at the tank's two ends along x [m]; damping_length: their length [m] (0: none); damping_rate: the
     velocity's relaxation rate at their outer edges [1/s]; settling_rate: every water particle's velocity
-    relaxes at this rate [1/s] until settling_time [s] (to reach a static state; 0: none)."""
+    relaxes at this rate [1/s] until settling_time [s] (to reach a static state; 0: none); ice_substeps: the
+    ice's steps within one of the water's, 1, a number or "auto" (:func:`icesph.integration.multirate.time_steps`)."""
 
     cfl: float = 0.25
     damping_x: tuple[float, float] = (-math.inf, math.inf)
@@ -126,6 +129,7 @@ class FluidOptions:
     damping_rate: float = 0.0
     settling_rate: float = 0.0
     settling_time: float = 0.0
+    ice_substeps: int | str = 1
 
 
 def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0, water_cfl: float = 0.25) -> float:
@@ -199,8 +203,9 @@ def neighbor_capacities(model: Model, options: SolverOptions) -> tuple[int, int]
                  for c, p in zip(caps, peaks))
 
 
-def run_features(model: Model, options: SolverOptions) -> Features:
-    """The compile-time features (:class:`icesph.sph.params.Features`) of a run of ``model`` with ``options``."""
+def run_features(model: Model, options: SolverOptions, substeps: int = 1) -> Features:
+    """The compile-time features (:class:`icesph.sph.params.Features`) of a run of ``model`` with ``options``,
+    the ice taking ``substeps`` steps within each of the water's."""
     return Features(
         dim=model.dim, F=model.scalar, gradient=options.velocity_gradient, kernel_correction=options.kernel_correction,
         artificial=options.artificial_stress_epsilon > 0.0, hourglass=options.hourglass > 0.0,
@@ -208,6 +213,7 @@ def run_features(model: Model, options: SolverOptions) -> Features:
         water=model.water is not None, multires=_water_radius(model) is not None, loads=model.has_loads,
         search=options.neighbor_search, water_kernel=model.water.kernel if model.water is not None else "cubic-spline",
         water_diffusion=model.water.material.diffusion_form if model.water is not None else "fourtakas",
+        substep=substeps > 1 and model.water is not None,
     )
 
 
@@ -233,13 +239,18 @@ def step_kernels(features: Features, material) -> dict:
         if f.water_diffusion == "renormalised":
             kernels["fluid_density_gradient"] = fluid_density_gradient_kernel(f)
         kernels["fluid_momentum"] = fluid_momentum_kernel(f)
+    if f.substep:
+        kernels["water_carry"] = water_carry_kernel(f.F)
+        kernels["macro_start"] = macro_start_kernel(f.F)
     return kernels
 
 
 class Solver:
-    """Advance a :class:`~icesph.state.State` of ``model`` by fixed steps of ``dt``."""
+    """Advance a :class:`~icesph.state.State` of ``model`` by fixed steps of ``dt``, within each of which the
+    ice takes ``substeps`` steps of ``dt / substeps`` where there are water particles
+    (:mod:`icesph.integration.multirate`)."""
 
-    def __init__(self, model: Model, options: SolverOptions, dt: float):
+    def __init__(self, model: Model, options: SolverOptions, dt: float, substeps: int = 1):
         self.model = model
         self.options = options
         self.dt = dt
@@ -249,10 +260,18 @@ class Solver:
         n = model.particle_count
         h = model.smoothing_length
         mat = model.material
-        self.features = run_features(model, options)
+        self.features = run_features(model, options, substeps)
+        #: the ice's steps within one of the solver's, and their length [s]
+        self.substeps = substeps if self.features.substep else 1
+        self.sub_dt = dt / self.substeps
         if mat is not None:
             self._material_params = mat.device_params(F)
-        self.params = self._build_params(dt)
+        #: the ice's (and, with one step for both, the water's) parameters; with the ice's steps inside the
+        #: water's also those of the ice's steps between the water's (no water pairs) and the water's own
+        self.params = self._build_params(self.sub_dt, water_dt=dt)
+        self.params_between = self._build_params(self.sub_dt, water_dt=dt, water_pairs=False)
+        self.params_water = self._build_params(dt, step_dt=self.sub_dt) if self.substeps > 1 else self.params
+        self._third: State | None = None
         self.speed_limit = F(mat.p_wave_speed if mat is not None else 0.0)
 
         skin = options.neighbor_skin * h
@@ -284,7 +303,11 @@ class Solver:
         self._plans: dict = {}
         self._plan_states: list = []
 
-    def _build_params(self, dt: float):
+    def _build_params(self, dt: float, step_dt: float | None = None, water_dt: float | None = None,
+                      water_pairs: bool = True):
+        """The parameters of a pass stepping by ``dt``; ``step_dt``: the time of one count of the step counter
+        (default dt), ``water_dt``: the water's step (default dt), ``water_pairs``: whether it takes the
+        water's pairs."""
         F, model, options, mat = self.F, self.model, self.options, self.model.material
         h = model.smoothing_length
         p = sph_params_type(F)()
@@ -302,6 +325,11 @@ class Solver:
         p.hourglass = F(options.hourglass)
         p.ice_normal = 1 if options.contact_normal == "ice" else 0
         p.dt = F(dt)
+        water_dt = dt if water_dt is None else water_dt
+        p.step_dt = F(dt if step_dt is None else step_dt)
+        p.water_dt = F(water_dt)
+        p.water_pairs = 1 if water_pairs else 0
+        p.w_inv_dt = F(1.0 / water_dt if water_dt > 0.0 else 0.0)
         p.gravity = vec_type(F)(*[F(g) for g in options.gravity])
         p.load_t_start = F(model.load_window[0])
         p.load_t_end = F(model.load_window[1])
@@ -355,35 +383,57 @@ class Solver:
         return p
 
     # -- the pieces of a step -------------------------------------------------------------------------
-    def _plan_kinematics(self, plan: LaunchPlan, s_in: State, s_out: State, params) -> None:
+    #: the kinds of step (:meth:`_plan_kinematics`): "whole" (every phase by one step), and with the ice's
+    #: steps inside the water's "first" and "between" (the ice alone, the water carried over; the first also
+    #: keeps where the ice is at the water step's start) and "last" (the ice's step, then the water's)
+    MODES = ("whole", "first", "between", "last")
+
+    def _plan_kinematics(self, plan: LaunchPlan, s_in: State, s_out: State, params, water_params,
+                         mode: str = "whole") -> None:
         """Velocity gradient, density and positions at the new step, then the constitutive update."""
         m, nb, k, w = self.model, self.neighbors, self.kernels, self.work
         pr, bd = m.view()
         fin, fout = s_in.view(), s_out.view()
+        water = self.features.water and mode in ("whole", "last")
         plan.add(k["body_motion"], len(m.bodies), [s_in.step, params.dt], [bd])
-        plan.add(k["midstep"], m.particle_count, [pr, bd, fin, params], [w], offset=0)
+        if mode == "whole":
+            plan.add(k["midstep"], m.particle_count, [pr, bd, fin, params], [w], offset=0)
+        else:
+            if mode == "first":
+                plan.add(k["macro_start"], m.body_end, [fin], [w], offset=0)
+            plan.add(k["midstep"], m.body_end, [pr, bd, fin, params], [w], offset=0)
+            if mode == "last":
+                plan.add(k["midstep"], m.water_count, [pr, bd, fin, water_params], [w], offset=m.body_end)
+            else:
+                plan.add(k["water_carry"], m.water_count, [fin], [fout], offset=m.body_end)
         plan.add(k["rates"], m.body_end, [pr, bd, fin, nb.access, params], [fout, w], offset=0)
-        if "fluid_density_gradient" in k:
-            plan.add(k["fluid_density_gradient"], m.water_count, [pr, fin, nb.access, params], [w], offset=m.body_end)
-        if self.features.water:
-            plan.add(k["fluid_rates"], m.water_count, [pr, bd, fin, nb.access, params], [fout, w], offset=m.body_end)
+        if water and "fluid_density_gradient" in k:
+            plan.add(k["fluid_density_gradient"], m.water_count, [pr, fin, nb.access, water_params], [w],
+                     offset=m.body_end)
+        if water:
+            plan.add(k["fluid_rates"], m.water_count, [pr, bd, fin, nb.access, water_params], [fout, w],
+                     offset=m.body_end)
         if "constitutive" in k:
             plan.add(k["constitutive"], m.strained_count, [fin, params, self._material_params], [fout, w], offset=0)
 
-    def _plan_forces(self, plan: LaunchPlan, s_in: State, s_out: State, kick: float, fout, params) -> None:
+    def _plan_forces(self, plan: LaunchPlan, s_in: State, s_out: State, kick: float, fout, params,
+                     mode: str = "whole", water_kick: float | None = None) -> None:
         """Neighbours, what the walls show the other phases, and the accelerations at ``s_out``'s positions
-        and stresses (``fout``: the view of ``s_out`` the momentum pass writes its step counter through)."""
+        and stresses (``fout``: the view of ``s_out`` the momentum pass writes its step counter through;
+        ``water_kick``: the water's half step, default ``kick``)."""
         m, nb, k, w = self.model, self.neighbors, self.kernels, self.work
         pr, bd = m.view()
         fin = s_in.view()
+        ice_params = self.params_between if mode in ("first", "between") else self.params
         nb.add_to_plan(plan, s_out.particle_x)
         if m.solid_count:  # Eq. 9 interpolates the ice's stress: without ice the dummies have none to take
-            plan.add(k["dummy_stress"], m.dummy_count, [pr, nb.access, self.params], [fout, w], offset=m.strained_count)
-        plan.add(k["momentum"], m.solid_count, [pr, bd, fin, nb.access, self.F(kick), self.speed_limit, self.params],
+            plan.add(k["dummy_stress"], m.dummy_count, [pr, nb.access, ice_params], [fout, w], offset=m.strained_count)
+        plan.add(k["momentum"], m.solid_count, [pr, bd, fin, nb.access, self.F(kick), self.speed_limit, ice_params],
                  [fout, w], offset=0)
-        if self.features.water:
-            plan.add(k["fluid_momentum"], m.water_count, [pr, bd, fin, nb.access, self.F(kick), self.params], [fout, w],
-                     offset=m.body_end)
+        if self.features.water and mode in ("whole", "last"):
+            plan.add(k["fluid_momentum"], m.water_count,
+                     [pr, bd, fin, nb.access, self.F(kick if water_kick is None else water_kick), self.params_water],
+                     [fout, w], offset=m.body_end)
         plan.add(k["body_impulse"], m.body_end - m.solid_count, [pr, bd, fin, nb.access, params], [fout, w],
                  offset=m.solid_count)
         plan.add(k["step_counter"], 1, [s_in.step], [fout.step])
@@ -417,22 +467,45 @@ class Solver:
         for name in fields_struct(self.F).vars:
             setattr(view, name, getattr(scratch.view(), name))
         view.step = self._scratch_step
-        self._plan_kinematics(plan, state, scratch, still)
-        self._plan_forces(plan, state, scratch, 0.0, view, still)
+        mode = "whole"
+        if self.substeps > 1:  # the water's step with the ice's: where the ice is now is its start
+            mode = "last"
+            plan.add(self.kernels["macro_start"], self.model.body_end, [state.view()], [self.work], offset=0)
+        self._plan_kinematics(plan, state, scratch, still, still, mode)
+        self._plan_forces(plan, state, scratch, 0.0, view, still, mode)
         plan.run()
         return scratch
 
-    def _step_plan(self, s_in: State, s_out: State) -> LaunchPlan:
-        key = (id(s_in), id(s_out))
+    def _step_plan(self, s_in: State, s_out: State, mode: str = "whole") -> LaunchPlan:
+        key = (id(s_in), id(s_out)) if mode == "whole" else (mode, id(s_in), id(s_out))
         plan = self._plans.get(key)
         if plan is None:
             plan = LaunchPlan(self.model.device)
-            self._plan_kinematics(plan, s_in, s_out, self.params)
-            self._plan_forces(plan, s_in, s_out, 0.5 * self.dt, s_out.view(), self.params)
+            ice = self.params_between if mode in ("first", "between") else self.params
+            self._plan_kinematics(plan, s_in, s_out, ice, self.params_water, mode)
+            self._plan_forces(plan, s_in, s_out, 0.5 * self.sub_dt, s_out.view(), ice, mode, water_kick=0.5 * self.dt)
             plan.compile()  # CPU: record as CPU graphs (no-op on CUDA, which captures below)
             self._plans[key] = plan
             self._plan_states.extend((s_in, s_out))  # keep the arrays a plan refers to alive
         return plan
+
+    def _step_plans(self, s_in: State, s_out: State) -> list[LaunchPlan]:
+        """The plans of one step from ``s_in`` into ``s_out``: one, or with the ice's steps inside the water's,
+        one per ice step, through a third state so that the last one ends in ``s_out``."""
+        k = self.substeps
+        if k == 1:
+            return [self._step_plan(s_in, s_out)]
+        if self._third is None:
+            # a copy, since no step writes the bodies' densities: each state holds them from the start
+            self._third = State.allocate(self.model.particle_count, self.F, self.model.device, like=s_in,
+                                         strained=self.model.body_end)
+            self._third.copy_from(s_in)
+        plans, src = [], s_in
+        for i in range(k):
+            dst = s_out if (k - 1 - i) % 2 == 0 else self._third
+            plans.append(self._step_plan(src, dst, "first" if i == 0 else "last" if i == k - 1 else "between"))
+            src = dst
+        return plans
 
     def step(self, s_in: State, s_out: State) -> None:
         """Advance ``s_in`` by one step into ``s_out`` (the caller swaps them)."""
@@ -440,7 +513,8 @@ class Solver:
         if graph is not None:
             wp.capture_launch(graph)
             return
-        self._step_plan(s_in, s_out).run()
+        for plan in self._step_plans(s_in, s_out):
+            plan.run()
 
     @contextlib.contextmanager
     def preserved(self, *states: State):
@@ -462,10 +536,12 @@ class Solver:
             return False
         with self.preserved(s_a, s_b):
             for s_in, s_out in ((s_a, s_b), (s_b, s_a)):
-                plan = self._step_plan(s_in, s_out)
-                plan.run()  # warm up: first-use allocations (e.g. the radix sort's scratch) happen outside
+                plans = self._step_plans(s_in, s_out)
+                for plan in plans:
+                    plan.run()  # warm up: first-use allocations (e.g. the radix sort's scratch) happen outside
                 with wp.ScopedCapture(device=self.model.device) as cap:
-                    plan.run()
+                    for plan in plans:
+                        plan.run()
                 self._graphs[(id(s_in), id(s_out))] = cap.graph
         return True
 

@@ -221,6 +221,7 @@ def fluid_rates_kernel(f: Features):
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
     renormalised = f.water_diffusion == "renormalised"
+    substep = f.substep
 
     @wp.kernel(module="unique", enable_backward=False)
     def fluid_rates(
@@ -249,7 +250,13 @@ def fluid_rates_kernel(f: Features):
                 j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)
                 if j < 0:
                     continue
-                xij = xmi - w.x_mid[j]
+                xmj = w.x_mid[j]
+                if wp.static(substep):
+                    if j < pr.body_end:
+                        # the ice's and the bodies' mean place over the water's step: half-way from where they were
+                        # at its start to where the ice's steps within it have taken them
+                        xmj = F(0.5) * (w.x_macro[j] + out.x[j])
+                xij = xmi - xmj
                 r2 = wp.dot(xij, xij)
                 if r2 >= p.w_support_sq:
                     continue
@@ -261,6 +268,9 @@ def fluid_rates_kernel(f: Features):
                     vj = s.v[j] + half_dt * s.a[j]
                 else:
                     vj = bd.velocity[pr.body[j]]
+                if wp.static(substep):
+                    if j < pr.body_end:
+                        vj = (out.x[j] - w.x_macro[j]) * p.w_inv_dt  # and their mean velocity over it
                 rhoj = s.rho[j]
                 volj = pr.mass[j] / rhoj
                 div += volj * wp.dot(vi - vj, gradw)
@@ -342,7 +352,7 @@ def fluid_momentum_kernel(f: Features):
                     force += pair.pressure_force(xij, voli, mj / rhoj, pi, pj, p)
         acc = force / mi + p.gravity
         if p.settle_rate > F(0.0):
-            if F(s.step[0] + 1) * p.dt < p.settle_end:
+            if F(s.step[0] + 1) * p.step_dt < p.settle_end:
                 acc -= p.settle_rate * vi
         if p.damp_length > F(0.0):
             depth = wp.max(p.damp_x_lo - xi[0], xi[0] - p.damp_x_hi)

@@ -70,7 +70,7 @@ def momentum_kernel(f: Features):
     water_pair = water_pair_func(F, f.water_kernel, f.multires)
     wall_pressure = wall_pressure_func(F)
     artificial, hourglass, friction_on = f.artificial, f.hourglass, f.friction
-    buoyancy, water, loads = f.buoyancy, f.water, f.loads
+    buoyancy, water, loads, substep = f.buoyancy, f.water, f.loads, f.substep
     load_travel = load_travel_func(F)
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(dim, F, f.search, f.multires)
@@ -133,6 +133,9 @@ def momentum_kernel(f: Features):
                 xij = xi - out.x[j]
                 if wp.static(water):
                     if j >= pr.body_end:
+                        if wp.static(substep):
+                            if p.water_pairs == 0:
+                                continue  # an ice step between the water's: the water's load is held
                         # ice-water: the interface traction, the water's pair term with this particle as its wall
                         rhoj = out.rho[j]
                         pj = w.pressure[j - pr.body_end]
@@ -214,6 +217,11 @@ def momentum_kernel(f: Features):
                 if sub > F(0.0):
                     acc += (p.water_density * p.g_mag * sub * p.dry_area / mi) * p.up
         if wp.static(water):
+            if wp.static(substep):
+                if p.water_pairs == 0:
+                    f_water = w.water_force[i]
+                else:
+                    w.water_force[i] = f_water
             acc += f_water / mi
             if kick > F(0.0):
                 w.water_impulse[i] = w.water_impulse[i] + p.dt * f_water

@@ -31,7 +31,10 @@ class Features:
     multires: water particles at another spacing than the ice's (pair cut-offs by the pair of phases);
     loads: the case has external loads on the ice; search: the neighbour search ("list" or "cells");
     water_kernel: the kernel of every pair with a water particle in it (:data:`icesph.sph.kernel_function.KERNELS`);
-    water_diffusion: the density diffusion's form (:data:`icesph.materials.fluid.DIFFUSION_FORMS`).
+    water_diffusion: the density diffusion's form (:data:`icesph.materials.fluid.DIFFUSION_FORMS`);
+    substep: the ice takes several steps within one of the water's (:mod:`icesph.integration.solver`): the
+    water's load on the ice is held between the water's steps, and the water sees the ice's mean motion over
+    its step.
     """
 
     dim: int
@@ -48,6 +51,7 @@ class Features:
     search: str = "list"
     water_kernel: str = "cubic-spline"
     water_diffusion: str = "fourtakas"
+    substep: bool = False
 
 
 @functools.cache
@@ -85,6 +89,12 @@ def sph_params_type(F):
         the tank's two ends along x [m]; damp_length: their length [m] (0: none); damp_rate: the
         relaxation rate at the outer edge [1/s]; settle_rate: every water particle's relaxation rate [1/s]
         while the time is below settle_end [s].
+
+        Steps of two lengths (``Features.substep``): step_dt: the time one count of the step counter stands
+        for, the ice's step [s] (dt itself where every phase takes one step); water_dt: the water's step [s],
+        which its load on the bodies is integrated over; water_pairs (0/1): whether this pass takes the water's
+        pairs (0: the ice's steps between the water's, which use the water's load held from its last step);
+        w_inv_dt: 1 / the water's step (0 where the step is 0: the priming evaluation) [1/s].
         """
 
         h: F
@@ -138,5 +148,9 @@ def sph_params_type(F):
         damp_rate: F
         settle_rate: F
         settle_end: F
+        step_dt: F
+        water_dt: F
+        water_pairs: wp.int32
+        w_inv_dt: F
 
     return SPHParams

@@ -60,7 +60,7 @@ def fluid_options(w):
     lo, hi = w.tank_x
     return FluidOptions(cfl=w.cfl, damping_x=(lo + w.damping_length, hi - w.damping_length),
                         damping_length=w.damping_length, damping_rate=w.damping_rate, settling_rate=w.settling_rate,
-                        settling_time=w.settling_time)
+                        settling_time=w.settling_time, ice_substeps=w.ice_substeps)
 
 
 def _axes(dim: int) -> tuple[list[int], int]:

@@ -64,7 +64,7 @@ def measure(case: str, steps: int, precision: str, device: str, search: str = "l
     built = time.perf_counter() - t0
     row = {"case": case, "precision": precision, "search": search, "particles": sim.model.particle_count,
            "solid": int(sim.model.solid_count) if hasattr(sim.model, "solid_count") else None,
-           "dt": sim.dt, "steps_per_run": int(round(cfg.time.end_time / sim.dt)), "end_time": cfg.time.end_time,
+           "dt": sim.dt, "ice_substeps": sim.substeps, "steps_per_run": int(round(cfg.time.end_time / sim.dt)), "end_time": cfg.time.end_time,
            "build_seconds": built, "water": int(sim.model.water_count),
            "tank": int(sim.tank["tank_particles"]) if sim.tank else 0}
     row["bodies"] = row["particles"] - (row["solid"] or 0) - row["water"] - row["tank"]
@@ -170,7 +170,9 @@ def water_table(args, argv) -> int:
         for prec in args.precisions:
             dry = measure(case, args.steps, prec, args.device, args.search)
             water = measure(case, args.steps, prec, args.device, args.search, wet)
-            rows.append({"case": case, "precision": prec, "dry": dry, "water": water, "overrides": wet})
+            sub = measure(case, args.steps, prec, args.device, args.search, wet + ['water.ice_substeps="auto"'])
+            rows.append({"case": case, "precision": prec, "dry": dry, "water": water, "substepped": sub,
+                         "overrides": wet})
     out = Path(args.out or RESULTS / "icebreaker_water")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps({"depth": args.water, "rows": rows}, indent=2))
@@ -183,25 +185,35 @@ def water_table(args, argv) -> int:
              "steps from t = 0. With water the whole hull carries particles (the dry case keeps its first 3 m) and "
              "the hull is as thick as the water's kernel reaches (8 layers for 3); the tank's walls, at the water's "
              "spacing, clear the hull and the sheet's clamps by 0.1 m. Bodies: the hull and the clamps. Bytes: "
-             "every device array of the run (:mod:`icesph.memory`).", "",
-             "| case | precision | water | ice | bodies | tank walls | water particles | all | dt [s] | "
-             "wall a step [s] | particle-steps/s | bytes per particle | memory [GB] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "every device array of the run (:mod:`icesph.memory`). The wet case twice: one step for both phases "
+             "(the ice's), and with `water.ice_substeps = \"auto\"`, one step the water's with the ice's k steps "
+             "inside it (:mod:`icesph.integration.multirate`); each row times the same number of its own steps, "
+             "so the per simulated second column is what compares.", "",
+             "| case | precision | water | ice steps k | ice | bodies | tank walls | water particles | all | dt [s] | "
+             "wall a step [s] | wall per simulated second [s] | bytes per particle | memory [GB] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    kinds = {"dry": "buoyancy", "water": "particles", "substepped": "particles, ice sub-stepped"}
     for r in rows:
-        for label in ("dry", "water"):
+        for label, kind in kinds.items():
             m = r[label]
-            lines.append(f"| {r['case']} | {r['precision']} | {'buoyancy' if label == 'dry' else 'particles'} | "
+            lines.append(f"| {r['case']} | {r['precision']} | {kind} | {m['ice_substeps']} | "
                          f"{m['solid']} | {m['bodies']} | {m['tank']} | {m['water']} | {m['particles']} | "
                          f"{m['dt']:.4g} | {m['wall_seconds'] / m['steps']:.3g} | "
-                         f"{m['particle_steps_per_second']:.3g} | {m['bytes_per_particle']:.0f} | "
+                         f"{m['wall_seconds'] / m['steps'] / m['dt']:.4g} | {m['bytes_per_particle']:.0f} | "
                          f"{m['device_bytes'] / 1e9:.2f} |")
-    lines += ["", "| case | precision | particles, water over dry | step time, water over dry | memory, water over dry |",
-              "|---|---|---|---|---|"]
+
+    def per_second(m):
+        return m["wall_seconds"] / m["steps"] / m["dt"]
+
+    lines += ["", "| case | precision | particles, water over dry | step time, water over dry | memory, water over dry "
+              "| simulated second, water over dry | the same, ice sub-stepped | sub-stepping's speed-up |",
+              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        d, w = r["dry"], r["water"]
+        d, w, s = r["dry"], r["water"], r["substepped"]
         lines.append(f"| {r['case']} | {r['precision']} | {w['particles'] / d['particles']:.2f} | "
                      f"{(w['wall_seconds'] / w['steps']) / (d['wall_seconds'] / d['steps']):.1f} | "
-                     f"{w['device_bytes'] / d['device_bytes']:.1f} |")
+                     f"{w['device_bytes'] / d['device_bytes']:.1f} | {per_second(w) / per_second(d):.1f} | "
+                     f"{per_second(s) / per_second(d):.1f} | {per_second(w) / per_second(s):.2f} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

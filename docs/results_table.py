@@ -276,9 +276,10 @@ def _slope_water(texts: list[str]) -> tuple[float, float, float, float, float, s
             wet[-1]["depth [m]"])
 
 
-def _icebreaker_water(texts: list[str]) -> tuple[float, float, float, float]:
-    """The ranges over the reduced icebreakers and precisions of the particles and the step time with water
-    as particles over without, from benchmarks/results/icebreaker_water.md."""
+def _icebreaker_water(texts: list[str]) -> tuple[float, ...]:
+    """The ranges over the reduced icebreakers and precisions of the particles, the step time and the wall
+    time per simulated second with the ice sub-stepped (water.ice_substeps = "auto"), with water as particles
+    over without, from benchmarks/results/icebreaker_water.md."""
     text = texts[0]
     start = text.find("| case | precision | particles, water over dry")
     if start < 0:
@@ -286,7 +287,8 @@ def _icebreaker_water(texts: list[str]) -> tuple[float, float, float, float]:
     ratios = md_rows(text[start:], "case")
     parts = [float(r["particles, water over dry"]) for r in ratios]
     steps = [float(r["step time, water over dry"]) for r in ratios]
-    return min(parts), max(parts), min(steps), max(steps)
+    sub = [float(r["the same, ice sub-stepped"]) for r in ratios]
+    return min(parts), max(parts), min(steps), max(steps), min(sub), max(sub)
 
 
 def _memory(texts: list[str]) -> tuple[float, float]:
@@ -442,10 +444,12 @@ ROWS: list[Row] = [
         study(_dambreak, show=lambda v: f"{v[0]:g} times; fronts {v[1]} (PySPH {v[2]})",
               target="10 times or more, front no worse", within=lambda v: v[0] >= 10.0)),
     Row("Speed, CPU, icebreaker in water", "benchmarks/results/README.md", "the same case on buoyancy alone",
-        "reduced icebreakers, water 0.7 m deep: particles and step time over dry", ("benchmarks/results/icebreaker_water.md",),
-        study(_icebreaker_water, show=lambda v: f"particles x{v[0]:g} to {v[1]:g}, step x{v[2]:g} to {v[3]:g}",
-              target="a water particle no dearer than an ice one (step time x particles or less)",
-              within=lambda v: v[3] <= v[0])),
+        "reduced icebreakers, water 0.7 m deep: particles, step time and, with the ice sub-stepped, wall time "
+        "per simulated second, over dry", ("benchmarks/results/icebreaker_water.md",),
+        study(_icebreaker_water, show=lambda v: f"particles x{v[0]:g} to {v[1]:g}, step x{v[2]:g} to {v[3]:g}; "
+                                                f"sub-stepped x{v[4]:g} to {v[5]:g} per simulated second",
+              target="a water particle no dearer than an ice one (time x particles or less)",
+              within=lambda v: v[5] <= v[0])),
     Row("Memory", "benchmarks/results/README.md", "-", "3D ice, float32, bytes per particle",
         ("benchmarks/results/memory.md",),
         study(_memory, show=lambda v: f"{v[0]:g} B (cell walk); {v[1]:g} B (list)", target="300 B or less",

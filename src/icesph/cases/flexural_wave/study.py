@@ -9,6 +9,12 @@ the 0.5 m tank (bending restores as much as buoyancy there) at four and eight; t
 eight with the renormalised density diffusion (Antuono et al. 2010): the first mode's period
 against the thin plate on water of finite depth, with the buoyancy model's period beside it
 (``flexural_wave_resolution``).
+
+``substeps``: the 1 m tank at four particles through the sheet on water at its spacing, and at eight on
+water twice as coarse, with the ice taking 1 (one step for both), "auto" and 4 steps within each of the
+water's (``water.ice_substeps``, :mod:`icesph.integration.multirate`): the period against the same plate on
+water, with each run's wall time, the runs one after the other in one invocation
+(``flexural_wave_substeps``).
 """
 
 from __future__ import annotations
@@ -59,7 +65,38 @@ def resolution(results: Path, runs: Path, device: str = "cpu") -> Path:
         rows)
 
 
+#: (the ice's spacing [m], the water's over it) of the substeps study
+SUBSTEP_RUNS = ((0.01, 1), (0.005, 2))
+SUBSTEPS = ("1", "auto", "4")
+
+
+def substeps(results: Path, runs: Path, device: str = "cpu") -> Path:
+    rows = []
+    for dx, ratio in SUBSTEP_RUNS:
+        for k in SUBSTEPS:
+            value = f'"{k}"' if k == "auto" else k
+            cfg = load_case(CASE, [f"numerics.spacing={dx}", f"water.spacing_ratio={ratio}", "time.end_time=5.0",
+                                   f"water.ice_substeps={value}"])
+            res = completed_run(cfg, runs / f"dx{dx:g}_r{ratio}_k{k}", device=device, plots=False)
+            ref, fit = periods(cfg), fit_mode(res.series)
+            err = fit["period"] / ref["water"] - 1.0
+            rows.append([f"{cfg.setup.thickness / dx:.0f}", f"{ratio}", k, res.summary.get("ice_substeps", 1),
+                         f"{res.summary['dt']:.4g}", f"{fit['period']:.5f}", f"{ref['water']:.4f}", f"{err:+.2%}",
+                         "PASS" if abs(err) <= PERIOD_TOLERANCE else "short", f"{fit['residual']:.3f}",
+                         f"{int(max(res.series['water_leaks']))}", f"{res.summary['wall_seconds']:.0f}"])
+    return write_table(
+        results / "flexural_wave_substeps.md",
+        "The first standing mode of the 1 m tank covered by an ice sheet (as flexural_wave_resolution.md) with the "
+        "ice taking k steps within each of the water's (water.ice_substeps; 1: one step for both, the shorter), "
+        "the period against the thin plate on water of finite depth; the case's bar is 3%. Runs one after the "
+        "other in this invocation, on this machine.",
+        ["H / dx", "water's dx / ice's", "ice_substeps", "k", "dt [s]", "period [s]", "plate on water [s]", "error",
+         "3%", "fit misfit", "leaks", "wall [s]"], rows)
+
+
 STUDIES = [
+    Study("substeps", "the period with the ice's steps inside the water's", lambda p: None,
+          lambda a: substeps(a.results, a.runs, a.device), "runs/flexural-wave-substeps"),
     Study("resolution", "the period at two, four and eight particles through the sheet, in two tanks",
           lambda p: None, lambda a: resolution(a.results, a.runs, a.device), "runs/flexural-wave-resolution"),
 ]

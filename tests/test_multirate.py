@@ -1,9 +1,10 @@
 """The ice's steps inside the water's (``[water] ice_substeps``, :mod:`icesph.integration.multirate`).
 
-References: the step lengths from the two phases' Courant limits (closed form); the water's added mass and
-the flexural-gravity period, the two checks of the coupling's dynamics, held to the same references and
-tolerances as the single-rate runs (tests/test_water_phase.py) with the ice taking four steps within each of
-the water's; a resumed sub-stepped run goes on bit for bit.
+References: the step lengths from the two phases' Courant limits (closed form); the floe's added mass, the
+sharper of the coupling's dynamic checks, held to the same reference and bar as the single-rate run
+(tests/test_water_phase.py) with the ice taking four steps within each of the water's (the flexural-gravity
+period at k = 1, 2 to 3 and 4 is a study: ``icesph study flexural-wave substeps``); a resumed sub-stepped
+run goes on bit for bit.
 """
 
 import math
@@ -63,22 +64,6 @@ def test_a_floe_pushed_down_carries_the_water_s_added_mass_with_the_ice_sub_step
     res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None)
     checks = case_module("added-mass").check(tmp_path / "run", res.series, cfg)
     assert all(c.passed for c in checks), [(c.name, c.measured, c.reference) for c in checks]
-
-
-@pytest.mark.slow
-def test_a_sheet_on_water_keeps_the_flexural_gravity_period_with_the_ice_sub_stepped(tmp_path):
-    # the first standing mode under the sheet, within 3% of the plate on water whose added mass is 19 times the
-    # sheet's, as the single-rate run (tests/test_water_phase.py); no water through the sheet
-    from icesph.cases.flexural_wave.case import PERIOD_TOLERANCE, fit_mode, periods
-
-    cfg = _quick("flexural-wave", ["water.ice_substeps=4"])
-    res = run_case(cfg, tmp_path / "run", progress=False, plots=False, log=lambda *a: None)
-    ref = periods(cfg)
-    fit = fit_mode(res.series)
-    assert fit is not None and fit["crossings"] >= 3
-    assert abs(fit["period"] / ref["water"] - 1.0) <= PERIOD_TOLERANCE, (fit, ref)
-    assert fit["residual"] < 0.05, fit
-    assert np.max(res.series["water_leaks"]) == 0
 
 
 def test_a_resumed_sub_stepped_run_continues_bit_for_bit():

@@ -263,6 +263,16 @@ def _length(length: float, ref: float) -> str:
     return "no break in the run" if length != length else f"{length:.4g} m ({pct(length / ref - 1.0)})"
 
 
+def _slope_on_water(texts: list[str]) -> tuple[float, float, float, float, float]:
+    """(mean load per breaking cycle on water as particles, Croasdale's H_B, the same mean on buoyancy alone,
+    breaking events on water, pieces at the end) from docs/results/sloping_structure_on_water.md and
+    docs/results/sloping_structure.md (the whole 14 s runs)."""
+    wet = md_rows(texts[0], "case")[0]
+    dry = next(r for r in md_rows(texts[1], "case") if r["case"] == "sloping-structure")
+    return (float(wet["mean cycle load H [N/m]"]), float(wet["Croasdale H_B [N/m]"]),
+            float(dry["mean cycle load H [N/m]"]), float(wet["breaking events"]), float(wet["pieces at the end"]))
+
+
 def _slope_water(texts: list[str]) -> tuple[float, float, float, float, float, str, str]:
     """(first breaking length with water as particles at the shallower depth, the same at the deeper one,
     on buoyancy alone, the model test's, the most leaks at the end of a water run, the two depths) from
@@ -352,6 +362,13 @@ ROWS: list[Row] = [
                                           f"buoyancy {v[2]:.4g} m; {v[4]:g} leaks at the end",
               target="within 17% of 0.253 m; no leak",
               within=lambda v: abs(v[0] / v[3] - 1.0) < 0.174 and abs(v[1] / v[3] - 1.0) < 0.174 and v[4] == 0)),
+    Row("Sloping structure on water, 61 MPa", _V + "sloping-structure.md", "Croasdale's breaking load H_B",
+        "mean load per breaking cycle over 14 s, water as particles 0.6 m deep, the ice sub-stepped (buoyancy "
+        "alone beside it)", ("docs/results/sloping_structure_on_water.md", "docs/results/sloping_structure.md"),
+        study(_slope_on_water, show=lambda v: f"{v[0]:.3g} N/m = {v[0] / v[1]:.2f} x H_B over {v[3]:g} breaking "
+                                              f"event(s); buoyancy {v[2]:.3g} N/m = {v[2] / v[1]:.2f} x H_B",
+              target="within x2 of H_B over 2 or more breaking events (the buoyancy case's checks)",
+              within=lambda v: 0.5 <= v[0] / v[1] <= 2.0 and v[3] >= 2)),
     Row("3D floating plate", _V + "3d.md", "Mindlin plate on a Winkler foundation", "deflection at 0, l, 2l",
         ("docs/results/floating-plate/check.txt",),
         check_txt("w(0) against Mindlin plate [m]", "w(l) against Mindlin plate [m]",

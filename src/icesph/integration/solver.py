@@ -134,13 +134,9 @@ class FluidOptions:
 
 def stable_time_step(model: Model, cfl: float, max_speed: float = 0.0, water_cfl: float = 0.25) -> float:
     """dt = cfl * h / (c_p + |v|_max), with c_p the P-wave speed of the ice [s]; with water particles the
-    smaller of that and water_cfl * h_w / (c_0 + |v|_max), c_0 the water's sound speed."""
-    dts = []
-    if model.solid_count and model.material is not None:
-        dts.append(cfl * model.smoothing_length / (model.material.p_wave_speed + max_speed))
-    if model.water is not None:
-        dts.append(water_cfl * model.water.smoothing_length / (model.water.material.sound_speed + max_speed))
-    return min(dts) if dts else math.inf
+    smaller of that and water_cfl * h_w / (c_0 + |v|_max), c_0 the water's sound speed: one step for every
+    phase (:func:`icesph.integration.multirate.time_steps` with one ice step)."""
+    return time_steps(model, cfl, max_speed, water_cfl, 1)[0]
 
 
 def _default_max_neighbors(dim: int, h_over_dx: float) -> int:
@@ -383,10 +379,13 @@ class Solver:
         return p
 
     # -- the pieces of a step -------------------------------------------------------------------------
-    #: the kinds of step (:meth:`_plan_kinematics`): "whole" (every phase by one step), and with the ice's
-    #: steps inside the water's "first" and "between" (the ice alone, the water carried over; the first also
-    #: keeps where the ice is at the water step's start) and "last" (the ice's step, then the water's)
-    MODES = ("whole", "first", "between", "last")
+    # the kinds of step (``mode``): "whole" (every phase by one step), and with the ice's steps inside the
+    # water's "first" and "between" (the ice alone, the water carried over; the first also keeps where the
+    # ice is at the water step's start) and "last" (the ice's step, then the water's)
+    def _ice_params(self, mode: str):
+        """The parameters of the ice's passes in a step of ``mode``: without the water's pairs between the
+        water's steps."""
+        return self.params_between if mode in ("first", "between") else self.params
 
     def _plan_kinematics(self, plan: LaunchPlan, s_in: State, s_out: State, params, water_params,
                          mode: str = "whole") -> None:
@@ -424,7 +423,7 @@ class Solver:
         m, nb, k, w = self.model, self.neighbors, self.kernels, self.work
         pr, bd = m.view()
         fin = s_in.view()
-        ice_params = self.params_between if mode in ("first", "between") else self.params
+        ice_params = self._ice_params(mode)
         nb.add_to_plan(plan, s_out.particle_x)
         if m.solid_count:  # Eq. 9 interpolates the ice's stress: without ice the dummies have none to take
             plan.add(k["dummy_stress"], m.dummy_count, [pr, nb.access, ice_params], [fout, w], offset=m.strained_count)
@@ -474,6 +473,12 @@ class Solver:
         self._plan_kinematics(plan, state, scratch, still, still, mode)
         self._plan_forces(plan, state, scratch, 0.0, view, still, mode)
         plan.run()
+        if self.substeps > 1:
+            # the third state of the ice's steps (:meth:`_step_plans`), sharing the in-place fields; a copy,
+            # since no step writes the bodies' densities: each state holds them from the start
+            self._third = State.allocate(self.model.particle_count, self.F, self.model.device, like=scratch,
+                                         strained=self.model.body_end)
+            self._third.copy_from(scratch)
         return scratch
 
     def _step_plan(self, s_in: State, s_out: State, mode: str = "whole") -> LaunchPlan:
@@ -481,7 +486,7 @@ class Solver:
         plan = self._plans.get(key)
         if plan is None:
             plan = LaunchPlan(self.model.device)
-            ice = self.params_between if mode in ("first", "between") else self.params
+            ice = self._ice_params(mode)
             self._plan_kinematics(plan, s_in, s_out, ice, self.params_water, mode)
             self._plan_forces(plan, s_in, s_out, 0.5 * self.sub_dt, s_out.view(), ice, mode, water_kick=0.5 * self.dt)
             plan.compile()  # CPU: record as CPU graphs (no-op on CUDA, which captures below)
@@ -496,10 +501,7 @@ class Solver:
         if k == 1:
             return [self._step_plan(s_in, s_out)]
         if self._third is None:
-            # a copy, since no step writes the bodies' densities: each state holds them from the start
-            self._third = State.allocate(self.model.particle_count, self.F, self.model.device, like=s_in,
-                                         strained=self.model.body_end)
-            self._third.copy_from(s_in)
+            raise RuntimeError("Solver.prime must prepare the first state before sub-stepped steps")
         plans, src = [], s_in
         for i in range(k):
             dst = s_out if (k - 1 - i) % 2 == 0 else self._third

@@ -44,6 +44,7 @@ WINDOW = "tests/test_icebreaker.py::test_window_starts_when_the_bow_is_in_and_bl
 WATER_PAIRS = "tests/test_water_pairs.py"
 WATER_PHASE = "tests/test_water_phase.py"
 MULTIRATE = "tests/test_multirate.py"
+SEARCH = "tests/test_neighbor_search.py"
 
 #: (name, term, what, file, old, new, test files in the order they are run)
 MUTATIONS = [
@@ -250,6 +251,15 @@ MUTATIONS = [
     ("substep-mean-velocity-x2", "ice steps inside the water's", "the water sees the ice move at twice its mean velocity",
      "src/icesph/sph/fluid.py", "vj = (out.x[j] - w.x_macro[j]) * p.w_inv_dt",
      "vj = F(2.0) * (out.x[j] - w.x_macro[j]) * p.w_inv_dt", [MULTIRATE]),
+    ("solid-rows-unmarked", "rows that meet the ice", "the list's build marks no row as meeting the ice",
+     "src/icesph/neighbors/cell_list.py", "if j < nb.solid_end:", "if j < 0:", [SEARCH]),
+    ("solid-rows-cells-unmarked", "rows that meet the ice", "the cell walk marks no row as meeting the ice",
+     "src/icesph/neighbors/cell_list.py", "if j >= 0 and j < nb.solid_end:", "if j >= 0 and j < 0:", [SEARCH]),
+    ("solid-rows-inverted", "rows that meet the ice", "the dummies walk the rows that meet no ice, and skip the others",
+     "src/icesph/boundaries/dummy.py", "if not nb_meets_solid(nbr, i):", "if nb_meets_solid(nbr, i):", [OPERATORS, SEARCH]),
+    ("solid-rows-water-skipped", "rows that meet the ice", "a body particle away from the ice skips the water's pairs too",
+     "src/icesph/bodies/forces.py", "if p.water_pairs != 0:\n                    walk = True",
+     "if p.water_pairs != 0:\n                    walk = walk", [SEARCH]),
     ("leak-behind-sign", "leak count", "a water particle in front of the ice's surface counted as inside",
      "src/icesph/diagnostics.py", "behind = np.einsum(\"ij,ij->i\", xw - ice[k], n) < 0.0",
      "behind = np.einsum(\"ij,ij->i\", xw - ice[k], n) > 0.0", [WATER_PHASE]),

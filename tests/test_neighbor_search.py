@@ -164,3 +164,59 @@ def test_a_neighbour_table_too_large_for_the_free_memory_stops_with_one_line(mon
     assert "0.001 GB free" in msg and "numerics.neighbor_search = 'cells'" in msg
     cells = load_case("icebreaker", list(case_module("icebreaker").QUICK) + ["numerics.neighbor_search=cells"])
     assert Simulation(cells).solver.neighbors.index.shape == (1,)
+
+
+@pytest.mark.parametrize("search", ["list", "cells"])
+def test_the_build_marks_the_rows_that_meet_the_solid(search, device):
+    # reference: the rows themselves (the list's, which test_neighbors.py checks by brute force): a particle
+    # between the solid and the water is marked where its row holds a solid particle, after each build
+    rng = np.random.default_rng(11)
+    n, solid_end, water_start = 1500, 400, 1100
+    x = np.zeros((n, 3))
+    x[:, :2] = rng.uniform(-0.6, 0.6, size=(n, 2))
+    x[:solid_end, 0] = rng.uniform(-0.6, -0.2, size=solid_end)  # the solid on one side: many rows without it
+    radius, skin = 0.1, 0.02
+    lists = NeighborList(n, 2, F, radius, WIDTH, device, skin=skin, water_start=water_start)
+    marked = NeighborList(n, 2, F, radius, WIDTH, device, skin=skin, search=search, water_start=water_start,
+                          solid_end=solid_end)
+    assert marked.meets_solid.numpy().tolist() == [1] * (water_start - solid_end)  # before a build: walk all
+    for shift in (0.0, 0.15):  # a second build after the solid moved into other rows
+        x[:solid_end, 0] += shift
+        xw = wp.array(x, dtype=vec_type(F), device=device)
+        lists.build(xw)
+        marked.build(xw)
+        rows = lists.rows()[solid_end:water_start]
+        want = ((rows >= 0) & (rows < solid_end)).any(axis=1)
+        got = marked.meets_solid.numpy().astype(bool)
+        assert 50 < want.sum() < len(want) - 50, "a test with rows of both kinds"
+        assert np.array_equal(got, want)
+    marked.restored()  # the flags of another build are forgotten
+    assert marked.meets_solid.numpy().all()
+
+
+@pytest.mark.parametrize("name,steps,extra", [
+    ("icebreaker", 150, ()),  # 3D: hull with Coulomb friction, clamps, most of the hull away from the ice
+    ("icebreaker", 150, ("numerics.neighbor_search=cells",)),
+    ("sloping-structure", 600, ("numerics.neighbor_skin=0.01",)),  # 2D, rebuilt within the run
+    ("flexural-wave", 60, ("water.ice_substeps=3",)),  # water as particles, the ice's steps between the water's
+])
+def test_skipping_the_rows_that_meet_no_solid_changes_no_figure(name, steps, extra, monkeypatch):
+    from icesph.integration import solver
+
+    def run(mark):
+        monkeypatch.setattr(solver, "MARK_SOLID_ROWS", mark)
+        cfg = load_case(name, list(case_module(name).QUICK) + list(extra))
+        sim = Simulation(cfg)
+        sim.advance(steps)
+        return sim
+
+    a, b = run(True), run(False)
+    flags = a.solver.neighbors.meets_solid.numpy()
+    assert a.solver.neighbors.solid_end > 0 and b.solver.neighbors.solid_end == 0
+    assert 0 < flags.sum() < len(flags), "a run with rows of both kinds"
+    sa, sb = a.state.to_numpy(), b.state.to_numpy()
+    for key in sa:
+        assert np.array_equal(sa[key], sb[key]), key
+    assert np.array_equal(a.solver.body_impulse.numpy(), b.solver.body_impulse.numpy())
+    if a.solver.water_impulse is not None:
+        assert np.array_equal(a.solver.water_impulse.numpy(), b.solver.water_impulse.numpy())

@@ -281,7 +281,7 @@ class Simulation:
             getattr(self.state, name).assign(arrays[f"state_{name}"])
         for name, arr in carried.items():
             arr.assign(arrays[name])
-        self.solver.neighbors.restore_cells()
+        self.solver.neighbors.restored()
         self.step_count = int(meta["step"])
         self.diagnostics.last_sample_time = float(meta["last_sample_time"])
         self.diagnostics.restore(arrays, meta)

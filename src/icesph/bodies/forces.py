@@ -25,7 +25,7 @@ import functools
 import warp as wp
 
 from ..boundaries.wall_pressure import wall_pressure_func
-from ..neighbors.access import neighbor_access, neighbor_struct
+from ..neighbors.access import meets_solid_func, neighbor_access, neighbor_struct
 from ..sph.fluid import water_pair_func
 from ..sph.kernel_function import cubic_spline
 from ..sph.pair import contact_normal_func, pair_terms
@@ -52,6 +52,7 @@ def body_impulse_kernel(f: Features):
     artificial, friction_on, water, substep = f.artificial, f.friction, f.water, f.substep
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
+    nb_meets_solid = meets_solid_func(F)
 
     @wp.kernel(module="unique", enable_backward=False)
     def body_impulse(
@@ -84,7 +85,19 @@ def body_impulse_kernel(f: Features):
             g_rel = p.gravity - bd.acceleration[pr.body[i]]
         nb_ci = nb_home(nbr, i)
         nb_xri = nb_ref(nbr, i)
-        for nb_g in range(nbr.groups):
+        # a particle whose reach held no ice at the last build takes no ice force: its walk is for the water's
+        # pairs only, and with none (no water, or an ice step between the water's) it is skipped
+        walk = nb_meets_solid(nbr, i)
+        if wp.static(water):
+            if wp.static(substep):
+                if p.water_pairs != 0:
+                    walk = True
+            else:
+                walk = True
+        nb_groups = nbr.groups
+        if not walk:
+            nb_groups = 0
+        for nb_g in range(nb_groups):
             nb_span_g = nb_span(nbr, i, nb_ci, nb_g)
             for k in range(nb_span_g[0], nb_span_g[1]):
                 j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)

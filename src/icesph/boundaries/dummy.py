@@ -2,7 +2,7 @@ r"""Dummy-particle stress by interpolation from the solid (paper Eq. 9).
 
 .. math::  \sigma_d = \frac{\sum_{j \in \text{solid}} \sigma_j W_{dj}}{\sum_{j \in \text{solid}} W_{dj}}
 
-Only solid neighbours (indices below ``solid_count``) contribute. A dummy particle with no solid neighbour keeps a zero stress. Its density is the reference density, its
+Only solid neighbours (indices below ``solid_count``) contribute. A dummy particle with no solid neighbour keeps a zero stress; one whose reach held no solid particle at the neighbour list's last build (most of a hull's and a tank's, :func:`icesph.neighbors.access.meets_solid_func`) does not walk its neighbours at all. Its density is the reference density, its
 velocity its body's; its artificial stress is formed from the interpolated stress like a solid particle's, and
 its pair-force term :math:`S = \sigma/\rho^2` (:mod:`icesph.sph.pair`) here too. What the dummies show the
 water (the pressure of Adami et al. 2012, pair by pair) is :mod:`icesph.boundaries.wall_pressure`.
@@ -12,7 +12,7 @@ import functools
 
 import warp as wp
 
-from ..neighbors.access import neighbor_access, neighbor_struct
+from ..neighbors.access import meets_solid_func, neighbor_access, neighbor_struct
 from ..sph.artificial_stress import artificial_stress_func
 from ..sph.kernel_function import cubic_spline
 from ..sph.params import Features, sph_params_type
@@ -34,6 +34,7 @@ def dummy_stress_kernel(f: Features):
     art = artificial_stress_func(f.dim, F)
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
+    nb_meets_solid = meets_solid_func(F)
 
     @wp.kernel(module="unique", enable_backward=False)
     def dummy_stress(
@@ -51,7 +52,10 @@ def dummy_stress_kernel(f: Features):
         wsum = F(0.0)
         nb_ci = nb_home(nbr, i)
         nb_xri = nb_ref(nbr, i)
-        for nb_g in range(nbr.groups):
+        nb_groups = nbr.groups
+        if not nb_meets_solid(nbr, i):  # no solid particle within reach: nothing to take, the stress is zero
+            nb_groups = 0
+        for nb_g in range(nb_groups):
             nb_span_g = nb_span(nbr, i, nb_ci, nb_g)
             for k in range(nb_span_g[0], nb_span_g[1]):
                 j = nb_pick(nbr, i, nb_xri, nb_ci, nb_g, k)

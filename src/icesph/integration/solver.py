@@ -146,6 +146,11 @@ def _default_max_neighbors(dim: int, h_over_dx: float) -> int:
     return int(math.ceil(1.6 * ideal / 8.0) * 8)
 
 
+#: whether the neighbour list marks the clamps' and bodies' rows that meet the ice, so that the passes that only
+#: take the ice skip the rest (most of a hull's and a tank's particles: :func:`icesph.neighbors.access.meets_solid_func`);
+#: a test turns it off to show that the skip changes no figure
+MARK_SOLID_ROWS = True
+
 #: capacity of the neighbour lists over the most neighbours a particle has at the start: room for the
 #: compression and the contacts a run brings (ice compresses by well under 1%; pieces that meet stay at about
 #: the lattice's density); an overflow stops the run and says so (:meth:`Solver.check`)
@@ -280,7 +285,8 @@ class Solver:
                 raise NeighborTableTooLarge(n, max(max_nbr, water_nbr), table, free, str(dev))
         self.neighbors = NeighborList(n, model.dim, F, 2.0 * h, max_nbr, dev, skin=skin,
                                       search=options.neighbor_search, water_start=model.body_end,
-                                      water_radius=_water_radius(model), water_max_neighbors=water_nbr)
+                                      water_radius=_water_radius(model), water_max_neighbors=water_nbr,
+                                      solid_end=model.solid_count if MARK_SOLID_ROWS else 0)
         #: the work arrays by name (:func:`icesph.sph.work.allocate_work`), each also an attribute of the solver
         #: (``solver.grad_v``, ...), and bundled in :attr:`work`, the struct every kernel of a step receives
         self.arrays = allocate_work(model, self.features)

@@ -34,7 +34,7 @@ import warp as wp
 
 from ..types import vec_type
 
-__all__ = ["SEARCHES", "cell_funcs", "neighbor_struct", "neighbor_access", "reach_func", "row_func"]
+__all__ = ["SEARCHES", "cell_funcs", "meets_solid_func", "neighbor_struct", "neighbor_access", "reach_func", "row_func"]
 
 #: the ways a pair kernel can find its neighbours (``numerics.neighbor_search``)
 SEARCHES = ("list", "cells")
@@ -76,7 +76,9 @@ def neighbor_struct(F):
     another spacing (``water_start``: the first water particle), a pair with a water particle in it reaches
     ``reach_water_sq`` instead (the water's larger support) and the cells have that side. ``index`` holds the
     rows of the list, ``width`` entries for a particle before ``water_start`` and ``water_width`` for a water
-    particle (:func:`neighbor_row`)."""
+    particle (:func:`neighbor_row`). ``meets_solid`` holds, for each particle from ``solid_end`` (the first
+    after the solid) to ``water_start``, whether the last build found a particle of the solid within its
+    reach (:func:`meets_solid_func`); ``solid_end`` 0: no flags (one element)."""
     V = vec_type(F)
 
     @wp.struct
@@ -95,6 +97,8 @@ def neighbor_struct(F):
         water_start: int
         mask: wp.uint32
         groups: int
+        solid_end: int
+        meets_solid: wp.array(dtype=wp.int32)
 
     return Neighbors
 
@@ -112,6 +116,25 @@ def row_func(F):
         return wp.int64(nb.water_start) * wp.int64(nb.width) + wp.int64(i - nb.water_start) * wp.int64(nb.water_width)
 
     return neighbor_row
+
+
+@functools.cache
+def meets_solid_func(F):
+    """``nb_meets_solid(nb, i)``, for a particle i from ``nb.solid_end`` to ``nb.water_start`` (a clamp or a
+    body particle): whether the last build found a solid particle within its reach. Between two builds no
+    particle comes within reach that was not listed at the build (the Verlet skin), so a pass that only takes
+    i's solid neighbours (the dummies' stress, the ice's force on a body) can skip i's walk where this is
+    False and get the same figures bit for bit: the walk would have found nothing. Without flags
+    (``solid_end`` 0, or after a restore until the next build): True."""
+    NB = neighbor_struct(F)
+
+    @wp.func
+    def nb_meets_solid(nb: NB, i: int) -> bool:
+        if nb.solid_end == 0:
+            return True
+        return nb.meets_solid[i - nb.solid_end] != 0
+
+    return nb_meets_solid
 
 
 @functools.cache

@@ -28,7 +28,7 @@ import numpy as np
 import warp as wp
 
 from ..types import vec_type
-from .access import EMPTY, SEARCHES, cell_funcs, neighbor_struct, reach_func, row_func
+from .access import EMPTY, SEARCHES, cell_funcs, neighbor_access, neighbor_struct, reach_func, row_func
 
 __all__ = ["NeighborList", "neighbor_kernels"]
 
@@ -130,6 +130,7 @@ def _kernels(dim: int, F, multires: bool = False):
         overflow: wp.array(dtype=wp.int32),
         x_ref: wp.array(dtype=V),
         peak: wp.array(dtype=wp.int32),
+        meets_solid: wp.array(dtype=wp.int32),
     ):
         i = wp.tid() + tid_offset
         if rebuild[0] == 0:
@@ -145,6 +146,7 @@ def _kernels(dim: int, F, multires: bool = False):
         x_ref[i] = xi
         ci = cell_of(xi, inv_cell)
         count = int(0)
+        meets = int(0)  # a solid particle among the listed ones (nb.meets_solid)
         zlo = int(0)
         zhi = int(1)
         if wp.static(dim == 3):
@@ -167,12 +169,16 @@ def _kernels(dim: int, F, multires: bool = False):
                                     if cj[0] == c[0] and cj[1] == c[1] and cj[2] == c[2]:
                                         if count < max_neighbors:
                                             nbr_index[row + wp.int64(count)] = j
+                                            if j < nb.solid_end:
+                                                meets = 1
                                         count += 1
         wp.atomic_max(peak, phase, count)
         if count > max_neighbors:
             overflow[0] = i + 1
             count = max_neighbors
         nbr_count[i] = count
+        if i >= nb.solid_end and i < nb.water_start and nb.solid_end > 0:
+            meets_solid[i - nb.solid_end] = meets
 
     @wp.kernel(module="unique", enable_backward=False)
     def store_ref(
@@ -187,7 +193,33 @@ def _kernels(dim: int, F, multires: bool = False):
             return
         x_ref[i] = x[i]
 
-    return reset_flag, check_moved, bin_particles, clear_table, find_cell_ranges, collect_neighbors, store_ref
+    nb_home, nb_ref, nb_span, nb_pick = neighbor_access(dim, F, "cells", multires)
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def mark_solid(
+        tid_offset: int,
+        nb: NB,
+        rebuild: wp.array(dtype=wp.int32),
+        # outputs
+        meets_solid: wp.array(dtype=wp.int32),
+    ):
+        # the cell walk's nb.meets_solid (the list's build marks its rows as it collects them)
+        i = wp.tid() + tid_offset
+        if rebuild[0] == 0:
+            return
+        meets = int(0)
+        ci = nb_home(nb, i)
+        xri = nb_ref(nb, i)
+        for g in range(nb.groups):
+            span = nb_span(nb, i, ci, g)
+            for k in range(span[0], span[1]):
+                j = nb_pick(nb, i, xri, ci, g, k)
+                if j >= 0 and j < nb.solid_end:
+                    meets = 1
+        meets_solid[i - nb.solid_end] = meets
+
+    return (reset_flag, check_moved, bin_particles, clear_table, find_cell_ranges, collect_neighbors, store_ref,
+            mark_solid)
 
 
 class NeighborList:
@@ -200,11 +232,14 @@ class NeighborList:
     (:mod:`icesph.neighbors.access`), ``count`` and ``index`` hold one element and the widths are ignored.
     Either way they receive :attr:`access`. ``overflow`` holds 0, or 1 + the index of a particle whose list
     was cut short; ``peak`` the most neighbours of a particle before the water's and of a water particle.
+    With ``solid_end`` (the solid's particle count), each build also marks which of the particles from
+    ``solid_end`` to ``water_start`` (clamps and bodies) have a solid particle within reach
+    (``meets_solid``), so that the passes that take only the solid's pairs skip the others' walks.
     """
 
     def __init__(self, n: int, dim: int, F, radius: float, max_neighbors: int, device, skin: float = 0.0,
                  search: str = "list", table_bits: int | None = None, water_start: int | None = None,
-                 water_radius: float | None = None, water_max_neighbors: int | None = None):
+                 water_radius: float | None = None, water_max_neighbors: int | None = None, solid_end: int = 0):
         if search not in SEARCHES:
             raise ValueError(f"neighbour search must be one of {SEARCHES}, got {search!r}")
         self.n = n
@@ -247,6 +282,12 @@ class NeighborList:
         #: list was cut to the capacity
         self.peak = wp.zeros(2, dtype=wp.int32, device=device)
         self.rebuild = wp.zeros(1, dtype=wp.int32, device=device)
+        #: the particles from ``solid_end`` to ``water_start`` (the clamps and the bodies) whose reach held a
+        #: solid particle at the last build (:func:`icesph.neighbors.access.meets_solid_func`); all 1 until a
+        #: build, so that a pass walks every row (0 of them without ``solid_end``)
+        self.solid_end = int(solid_end) if 0 < solid_end < min(self._water_start, n) else 0
+        self._flagged = min(self._water_start, n) - self.solid_end if self.solid_end else 0
+        self.meets_solid = wp.ones(max(self._flagged, 1), dtype=wp.int32, device=device)
         V = vec_type(F)
         self.x_ref = wp.full(n, value=V(F(1.0e30), F(1.0e30), F(1.0e30)), dtype=V, device=device)
         self._k = _kernels(dim, F, self.multires)
@@ -257,11 +298,12 @@ class NeighborList:
         a.inv_cell, a.reach_sq, a.mask = self._inv_cell, self._reach_sq, self._mask
         a.reach_water_sq, a.water_start = self._reach_water_sq, self._water_start
         a.groups = 1 if listed else 3 ** dim
+        a.solid_end, a.meets_solid = self.solid_end, self.meets_solid
         #: what the pair kernels receive (:func:`icesph.neighbors.access.neighbor_struct`)
         self.access = a
 
     def _add_binning(self, plan, x: wp.array) -> None:
-        _, _, bin_particles, clear_table, find_cell_ranges, _, _ = self._k
+        _, _, bin_particles, clear_table, find_cell_ranges = self._k[:5]
         n = self.n
         plan.add(bin_particles, n, [x, self._inv_cell, self._mask, self.rebuild], [self.keys, self.sorted_index])
         # outside the CPU graphs: Warp 1.20's CPU graph replay of a radix sort failed at random in a long test
@@ -273,21 +315,32 @@ class NeighborList:
 
     def add_to_plan(self, plan, x: wp.array) -> None:
         """Append the launches of a rebuild from positions ``x`` to a :class:`LaunchPlan`."""
-        reset, moved, _, _, _, collect, store_ref = self._k
+        reset, moved, _, _, _, collect, store_ref, mark_solid = self._k
         n = self.n
         plan.add(reset, 1, [], [self.rebuild])
         plan.add(moved, n, [x, self.x_ref, self._half_skin_sq], [self.rebuild])
         self._add_binning(plan, x)
         if self.search == "cells":
             plan.add(store_ref, n, [x, self.rebuild], [self.x_ref])
+            if self.solid_end:
+                plan.add(mark_solid, self._flagged, [self.access, self.rebuild], [self.meets_solid],
+                         offset=self.solid_end)
             return
         plan.add(
             collect, n,
             [x, self.sorted_index, self.cell_start, self.cell_end, self._inv_cell, self.access, self._mask,
              self.rebuild],
-            [self.count, self.index, self.overflow, self.x_ref, self.peak],
+            [self.count, self.index, self.overflow, self.x_ref, self.peak, self.meets_solid],
             offset=0,
         )
+
+    def restored(self) -> None:
+        """After the arrays of a build (``x_ref``, ``count``, ``index``) were restored from a checkpoint: the cell
+        table again (:meth:`restore_cells`), and every row walked until the next build, since the solid flags
+        are those of another build (a checkpoint does not carry them: walking a row they would skip gives the
+        same figures)."""
+        self.meets_solid.fill_(1)
+        self.restore_cells()
 
     def restore_cells(self) -> None:
         """After ``x_ref`` (and, for the list, ``count`` and ``index``) were restored from a checkpoint: bin
@@ -352,5 +405,5 @@ class NeighborList:
 def neighbor_kernels(dim: int, F, multires: bool = False) -> dict:
     """The kernels of a neighbour-list rebuild, by name (for the ahead-of-time CUDA build)."""
     names = ("reset_flag", "check_moved", "bin_particles", "clear_table", "find_cell_ranges", "collect_neighbors",
-             "store_ref")
+             "store_ref", "mark_solid")
     return dict(zip(names, _kernels(dim, F, multires)))

@@ -111,9 +111,14 @@ def main(argv=None) -> int:
     p.add_argument("--water", type=float, metavar="DEPTH",
                    help="measure each case dry and with water as particles this deep [m], side by side "
                         "(writes icebreaker_water.{md,json})")
+    p.add_argument("--skip-ab", action="store_true",
+                   help="with --water: time each case dry and wet with the ice sub-stepped, with and without the "
+                        "skip of the body rows that meet no ice, in turn (writes icebreaker_skip.{md,json})")
     p.add_argument("--out", help="output stem (default benchmarks/results/icebreaker, icebreaker_cells with --search "
                                  "cells, icebreaker_water with --water)")
     args = p.parse_args(argv)
+    if args.skip_ab:
+        return skip_table(args, argv)
     if args.water is not None:
         return water_table(args, argv)
     args.out = args.out or str(RESULTS / ("icebreaker_cells" if args.search == "cells" else "icebreaker"))
@@ -214,6 +219,66 @@ def water_table(args, argv) -> int:
                      f"{(w['wall_seconds'] / w['steps']) / (d['wall_seconds'] / d['steps']):.1f} | "
                      f"{w['device_bytes'] / d['device_bytes']:.1f} | {per_second(w) / per_second(d):.1f} | "
                      f"{per_second(s) / per_second(d):.1f} | {per_second(w) / per_second(s):.2f} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+def skip_table(args, argv, rounds: int = 3) -> int:
+    """The skip of the rows that meet no ice (:func:`icesph.neighbors.access.meets_solid_func`) on and off,
+    side by side: each case dry and wet with the ice sub-stepped (water ``--water`` deep), built both ways,
+    then timed in turn, ``rounds`` rounds of ``--steps`` steps each, the median round reported."""
+    from icesph.config import load_case
+    from icesph.integration import solver
+    from icesph.run import Simulation
+
+    rows = []
+    depth = 0.7 if args.water is None else args.water
+    for case in args.cases:
+        wet = water_overrides(case, depth) + ['water.ice_substeps="auto"']
+        for prec in args.precisions:
+            for label, extra in (("dry", []), ("wet, ice sub-stepped", wet)):
+                cfg = load_case(case, [f'numerics.precision="{prec}"', f'numerics.neighbor_search="{args.search}"']
+                                + extra)
+                sims = {}
+                for mark in (True, False):
+                    solver.MARK_SOLID_ROWS = mark
+                    sims[mark] = Simulation(cfg, args.device)
+                    sims[mark].advance(3)  # compile and warm up
+                solver.MARK_SOLID_ROWS = True
+                walls = {True: [], False: []}
+                for _ in range(rounds):
+                    for mark, sim in sims.items():
+                        t0 = time.perf_counter()
+                        sim.advance(args.steps)
+                        sim.solver.check()
+                        walls[mark].append((time.perf_counter() - t0) / args.steps)
+                m = sims[True].model
+                rows.append({"case": case, "precision": prec, "run": label, "steps": args.steps, "rounds": rounds,
+                             "particles": m.particle_count, "flagged": m.body_end - m.solid_count,
+                             "rows_meeting_ice": int(sims[True].solver.neighbors.meets_solid.numpy().sum()),
+                             "step_seconds_skip": walls[True], "step_seconds_walk_all": walls[False]})
+                del sims
+    out = Path(args.out or RESULTS / "icebreaker_skip")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps({"depth": depth, "rows": rows}, indent=2))
+    threads = os.environ.get("ICESPH_THREADS", "the machine's (2 here)")
+    lines = [f"Produced by `python benchmarks/icebreaker.py {' '.join(sys.argv[1:] if argv is None else argv)}` on "
+             f"{args.device}, ICESPH_THREADS = {threads}.", "",
+             "The passes that take only the ice's pairs (the dummies' stress by Eq. 9 and the ice's force on each "
+             "body) skip the clamp, body and tank particles whose reach held no ice at the neighbour list's last "
+             "build (`neighbors/access.py`, `meets_solid_func`; the figures are the same bit for bit, "
+             "tests/test_neighbor_search.py). Each reduced icebreaker dry (buoyancy) and in water "
+             f"{depth:g} m deep with the ice sub-stepped, built twice, with the skip and with every row walked "
+             f"(`MARK_SOLID_ROWS = False`), three warm-up steps each, then {rounds} rounds of {args.steps} steps, "
+             "the two in turn, from t = 0 (the ship short of the ice); the median round.", "",
+             "| case | precision | run | particles whose rows meet the ice, of the clamps', bodies' and tank's | "
+             "wall a step, every row walked [s] | the same, with the skip [s] | speed-up |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        a, b = float(np.median(r["step_seconds_walk_all"])), float(np.median(r["step_seconds_skip"]))
+        lines.append(f"| {r['case']} | {r['precision']} | {r['run']} | {r['rows_meeting_ice']} of {r['flagged']} | "
+                     f"{a:.3g} | {b:.3g} | {a / b:.2f} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

@@ -36,6 +36,7 @@ Plain Python (standard library only), so it runs without the solver installed.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import sys
@@ -286,10 +287,12 @@ def _slope_water(texts: list[str]) -> tuple[float, float, float, float, float, s
             wet[-1]["depth [m]"])
 
 
-def _icebreaker_water(texts: list[str]) -> tuple[float, ...]:
+def _icebreaker_water(texts: list[str]) -> tuple:
     """The ranges over the reduced icebreakers and precisions of the particles, the step time and the wall
     time per simulated second with the ice sub-stepped (water.ice_substeps = "auto"), with water as particles
-    over without, from benchmarks/results/icebreaker_water.md."""
+    over without, from benchmarks/results/icebreaker_water.md; and, last, whether each row's sub-stepped time
+    ratio is at most its own particles' ratio (the aim, row by row: a water particle no dearer than an ice
+    one), from the unrounded figures of icebreaker_water.json."""
     text = texts[0]
     start = text.find("| case | precision | particles, water over dry")
     if start < 0:
@@ -298,7 +301,14 @@ def _icebreaker_water(texts: list[str]) -> tuple[float, ...]:
     parts = [float(r["particles, water over dry"]) for r in ratios]
     steps = [float(r["step time, water over dry"]) for r in ratios]
     sub = [float(r["the same, ice sub-stepped"]) for r in ratios]
-    return min(parts), max(parts), min(steps), max(steps), min(sub), max(sub)
+
+    def per_second(m):
+        return m["wall_seconds"] / m["steps"] / m["dt"]
+
+    rows = json.loads(texts[1])["rows"]
+    each = all(per_second(r["substepped"]) / per_second(r["dry"]) <= r["water"]["particles"] / r["dry"]["particles"]
+               for r in rows)
+    return min(parts), max(parts), min(steps), max(steps), min(sub), max(sub), each
 
 
 def _memory(texts: list[str]) -> tuple[float, float]:
@@ -462,11 +472,12 @@ ROWS: list[Row] = [
               target="10 times or more, front no worse", within=lambda v: v[0] >= 10.0)),
     Row("Speed, CPU, icebreaker in water", "benchmarks/results/README.md", "the same case on buoyancy alone",
         "reduced icebreakers, water 0.7 m deep: particles, step time and, with the ice sub-stepped, wall time "
-        "per simulated second, over dry", ("benchmarks/results/icebreaker_water.md",),
+        "per simulated second, over dry",
+        ("benchmarks/results/icebreaker_water.md", "benchmarks/results/icebreaker_water.json"),
         study(_icebreaker_water, show=lambda v: f"particles x{v[0]:g} to {v[1]:g}, step x{v[2]:g} to {v[3]:g}; "
                                                 f"sub-stepped x{v[4]:g} to {v[5]:g} per simulated second",
-              target="a water particle no dearer than an ice one (time x particles or less)",
-              within=lambda v: v[5] <= v[0])),
+              target="a water particle no dearer than an ice one (time x particles or less, in each case)",
+              within=lambda v: v[6])),
     Row("Memory", "benchmarks/results/README.md", "-", "3D ice, float32, bytes per particle",
         ("benchmarks/results/memory.md",),
         study(_memory, show=lambda v: f"{v[0]:g} B (cell walk); {v[1]:g} B (list)", target="300 B or less",

@@ -14,7 +14,8 @@ first halves. The two replay at the same time on two threads and meet at each sp
 of counters in shared memory (:data:`_SYNC_SOURCE`: an atomic release store on one side, a spin on an
 atomic acquire load on the other). A hand-off through a Python thread pool costs 40 to 60 us on this
 machine kind (the sleeping thread has to be woken), which on a small case is a fifth of the step; the spin
-costs a few microseconds. The worker spins only while a step is in flight and for about a millisecond
+costs a few microseconds. A wait that lasts (a half-step out of balance, or a core that another process
+wants) yields the core at each spin past :data:`YIELD_AFTER`, so that the thread it waits for can run. The worker spins only while a step is in flight and for about a millisecond
 after, then sleeps on an event.
 """
 
@@ -77,16 +78,23 @@ GO, DONE, SEEN_GO, SEEN_DONE, FAILED, FOUND = range(6)
 _CAPTURE_LOCK = threading.Lock()
 
 _SYNC_SOURCE = {
-    # spin until counter[slot] passes what this side has consumed (counter[mine]), then consume one
+    # spin until counter[slot] passes what this side has consumed (counter[mine]), then consume one; after
+    # yield_after spins, give the core up at each further one (yield_fn: the address of sched_yield, or 0)
     "wait": """
     long long* p = (long long*)counters.data;
     const long long target = p[mine] + 1;
     long long spins = 0;
     while (__atomic_load_n(p + slot, __ATOMIC_ACQUIRE) < target) {
         if (++spins > max_spins) { __atomic_store_n(p + 4, 1LL, __ATOMIC_RELEASE); break; }
+        if (spins > yield_after && yield_fn != 0) {
+            typedef void (*yield_t)();  // sched_yield returns an int, which no one reads
+            yield_t give_up_core = reinterpret_cast<yield_t>(yield_fn);
+            give_up_core();  // a long wait: let whatever else wants this core run
+        } else {
 #if defined(__x86_64__) || defined(__i386__)
-        __builtin_ia32_pause();
+            __builtin_ia32_pause();
 #endif
+        }
     }
     p[mine] = target;
 """,
@@ -111,9 +119,22 @@ _SYNC_SOURCE = {
 """,
 }
 
-#: spins of a wait inside a step before it gives up (minutes, far beyond any half-step on a CPU: only a bug
-#: gets there; a worker that fails releases the waits at once instead)
+#: spins of a wait inside a step before it gives up (minutes to hours, far beyond any half-step on a CPU: only a
+#: bug gets there; a worker that fails releases the waits at once instead)
 _WAIT_SPINS = 1 << 34
+#: spins of a wait (about 10 to 40 us of pause instructions) before each further one yields the core. A wait
+#: that spins on a core another process also wants keeps the thread it waits for off that core: two runs of two
+#: threads each on two cores went 15 times slower, not two; yielding hands the core over. An uncontended wait
+#: this long is a half-step out of balance, where a yield returns at once (0: never yield)
+YIELD_AFTER = 1 << 12
+
+
+def _sched_yield_address() -> int:
+    """The address of the C library's ``sched_yield`` (0 where there is none: the waits only spin)."""
+    try:
+        return ctypes.cast(ctypes.CDLL(None).sched_yield, ctypes.c_void_p).value or 0
+    except (OSError, AttributeError, TypeError):
+        return 0
 #: spins of the worker's look-out between steps (about a millisecond) before it sleeps
 _PEEK_SPINS = 1 << 15
 
@@ -133,7 +154,8 @@ class _CpuWorker:
 
     def __init__(self):
         @wp.func_native(_SYNC_SOURCE["wait"])
-        def _wait(counters: wp.array(dtype=wp.int64), slot: int, mine: int, max_spins: wp.int64): ...
+        def _wait(counters: wp.array(dtype=wp.int64), slot: int, mine: int, max_spins: wp.int64,
+                  yield_after: wp.int64, yield_fn: wp.int64): ...
 
         @wp.func_native(_SYNC_SOURCE["peek"])
         def _peek(counters: wp.array(dtype=wp.int64), max_spins: wp.int64): ...
@@ -142,8 +164,9 @@ class _CpuWorker:
         def _post(counters: wp.array(dtype=wp.int64), slot: int): ...
 
         @wp.kernel(module="unique", enable_backward=False)
-        def wait_kernel(counters: wp.array(dtype=wp.int64), slot: int, mine: int, max_spins: wp.int64):
-            _wait(counters, slot, mine, max_spins)
+        def wait_kernel(counters: wp.array(dtype=wp.int64), slot: int, mine: int, max_spins: wp.int64,
+                        yield_after: wp.int64, yield_fn: wp.int64):
+            _wait(counters, slot, mine, max_spins, yield_after, yield_fn)
 
         @wp.kernel(module="unique", enable_backward=False)
         def peek_kernel(counters: wp.array(dtype=wp.int64), max_spins: wp.int64):
@@ -161,8 +184,9 @@ class _CpuWorker:
 
         self.post_go = rec(post_kernel, [GO])
         self.post_done = rec(post_kernel, [DONE])
-        self.wait_go = rec(wait_kernel, [GO, SEEN_GO, wp.int64(_WAIT_SPINS)])
-        self.wait_done = rec(wait_kernel, [DONE, SEEN_DONE, wp.int64(_WAIT_SPINS)])
+        yielding = [wp.int64(YIELD_AFTER if YIELD_AFTER > 0 else _WAIT_SPINS), wp.int64(_sched_yield_address())]
+        self.wait_go = rec(wait_kernel, [GO, SEEN_GO, wp.int64(_WAIT_SPINS)] + yielding)
+        self.wait_done = rec(wait_kernel, [DONE, SEEN_DONE, wp.int64(_WAIT_SPINS)] + yielding)
         self._peek = rec(peek_kernel, [wp.int64(_PEEK_SPINS)])
         # the sync kernels compile here, not inside a capture
         self._peek.launch()

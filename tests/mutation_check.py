@@ -240,6 +240,12 @@ MUTATIONS = [
     ("interface-core-linear", "interface core (coarse water on fine ice)", "the core's force falls as (1 - r/r0), "
      "not its square", "src/icesph/sph/fluid.py", "scale += p.w_core_force * q * q / r",
      "scale += p.w_core_force * q / r", [WATER_PAIRS]),
+    ("interface-core-equal-off", "interface core (water on ice, equal spacings)", "no core between the water and "
+     "the ice at equal spacings", "src/icesph/sph/fluid.py", "return radius, (radius if coarse else 0.0), force",
+     "return (radius if coarse else 0.0), (radius if coarse else 0.0), force", [WATER_PAIRS]),
+    ("interface-core-walls", "interface core (water on ice, equal spacings)", "the core between the water and the "
+     "walls at equal spacings too", "src/icesph/sph/fluid.py", "return radius, (radius if coarse else 0.0), force",
+     "return radius, radius, force", [WATER_PAIRS]),
     ("water-continuity-sign", "water continuity", "the velocity divergence with its sign flipped",
      "src/icesph/sph/fluid.py", "div += volj * wp.dot(vi - vj, gradw)", "div -= volj * wp.dot(vi - vj, gradw)",
      [WATER_PAIRS, WATER_PHASE]),

@@ -270,3 +270,44 @@ def test_water_coarser_than_the_ice_is_held_off_it_by_the_interface_core(device)
     on_ice = np.sum(m[:ns, None] * a[:ns], axis=0)
     on_water = np.sum(m[ns:, None] * a[ns:], axis=0)
     assert np.abs(on_ice + on_water).max() < 1e-9 * abs(on_ice[1])
+
+
+def test_water_at_the_ice_s_spacing_is_held_off_the_ice_by_the_core_but_not_off_a_wall(device):
+    # equal spacings: a water particle lifted to within the core radius (0.6 of the spacing) of an ice particle
+    # is pushed back by K (1 - r/r0)^2, K = 0.1 rho_w c0^2 dx, on top of the pressure pair term (where water on
+    # top of a floe lies at no pressure, nothing else holds it out of the ice); one lowered as near a floor
+    # particle takes the pressure pair term alone (the wall condition holds the water off walls and hulls)
+    from icesph.sph.fluid import CORE_FORCE, CORE_RADIUS
+
+    ice = LinearElastic(density=900.0, youngs_modulus=1e6, poisson_ratio=0.3)
+    xi = lattice_box([0.0, 0.1, 0], [0.2, 0.15, 0], DX, 2)
+    xw = lattice_box([0.0, 0.0, 0], [0.2, 0.1, 0], DX, 2)
+    floor = lattice_box([0.0, -DX, 0], [0.2, 0.0, 0], DX, 2)
+    up = int(np.argmin(np.linalg.norm(xw - [0.105, 0.095, 0], axis=1)))
+    down = int(np.argmin(np.linalg.norm(xw - [0.065, 0.005, 0], axis=1)))
+    xw[up, 1] += 0.55 * DX  # 0.45 dx below the ice particle above it
+    xw[down, 1] -= 0.55 * DX  # 0.45 dx above the floor particle below it
+    b = _builder(material=ice)
+    b.add_solid(xi)
+    b.add_body(Body(name="floor"), floor, np.tile([0.0, 1.0, 0.0], (len(floor), 1)))
+    b.add_water(xw, RHO0 + 2.0, material=_fluid(), spacing=DX, h_over_dx=HW, kernel="wendland-c2")
+    model, solver, s, _ = _solver(b, (0.0, 0.0, 0.0), 1e-5, device)
+    a = s.particle_a.numpy()
+    m = model.particle_mass.numpy()
+    nb = model.body_end
+    p = C0**2 * 2.0  # no gravity: every pressure is the water's, the ice's and the floor's in each pair too
+    h = HW * DX
+    allx = np.concatenate([xi, floor, xw])
+    vol = DX * DX
+    r0 = CORE_RADIUS * DX
+    k = CORE_FORCE * RHO0 * C0**2 * DX
+    for i, cored in ((up, 1), (down, 0)):
+        d = xw[i] - allx
+        r = np.linalg.norm(d, axis=1)
+        near = (r > 0) & (r < 2 * h)
+        grad = (_dwdr(r[near], h, 2) / r[near])[:, None] * d[near]
+        force = -np.sum((vol * vol * 2 * p) * grad, axis=0)
+        core = (np.arange(len(allx)) < len(xi)) & (r < r0)
+        assert core.sum() == cored
+        force += np.sum((k * (1 - r[core] / r0) ** 2 / r[core])[:, None] * d[core], axis=0)
+        assert a[nb + i] == pytest.approx(force / m[nb + i], rel=1e-5, abs=1e-9), i

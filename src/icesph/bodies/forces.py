@@ -47,7 +47,7 @@ def body_impulse_kernel(f: Features):
     kern = cubic_spline(F)
     _, pair_tensor = pair_terms(F, f.kernel_correction, f.artificial)
     contact_normal = contact_normal_func(F)
-    water_pair = water_pair_func(F, f.water_kernel, f.multires)
+    water_pair = water_pair_func(F, f.water_kernel, True)
     wall_pressure = wall_pressure_func(F)
     artificial, friction_on, water, substep = f.artificial, f.friction, f.water, f.substep
     NB = neighbor_struct(F)
@@ -81,8 +81,11 @@ def body_impulse_kernel(f: Features):
         mi = pr.mass[i]
         rhoi = out.rho[i]
         g_rel = V()
+        core_radius = p.w_core_radius
         if wp.static(water):
             g_rel = p.gravity - bd.acceleration[pr.body[i]]
+            if i < pr.strained_count:
+                core_radius = p.w_ice_core_radius  # a clamp: the ice held fixed (icesph.sph.fluid.interface_core)
         nb_ci = nb_home(nbr, i)
         nb_xri = nb_ref(nbr, i)
         # a particle whose reach held no ice at the last build takes no ice force: its walk is for the water's
@@ -112,7 +115,8 @@ def body_impulse_kernel(f: Features):
                         xij = xi - out.x[j]
                         pj = w.pressure[j - pr.body_end]
                         f_water += water_pair.pressure_force(xij, mi / rhoi, pr.mass[j] / rhoj,
-                                                             wall_pressure(pj, rhoj, g_rel, xij), pj, p)
+                                                             wall_pressure(pj, rhoj, g_rel, xij), pj, p,
+                                                             core_radius)
                         continue
                 if j >= solid_count:
                     continue

@@ -371,7 +371,8 @@ class Solver:
             p.w_alpha = F(ph.material.viscosity_alpha)
             p.w_delta = F(ph.material.diffusion)
             p.w_speed_limit = F(ph.material.sound_speed)
-            core_radius, core_force = interface_core(model)
+            ice_core_radius, core_radius, core_force = interface_core(model)
+            p.w_ice_core_radius = F(ice_core_radius)
             p.w_core_radius = F(core_radius)
             p.w_core_force = F(core_force)
             lo, hi = fluid.damping_x

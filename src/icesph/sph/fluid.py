@@ -46,14 +46,20 @@ phases' where a pair mixes two spacings, so the pair term is the same seen from 
   antisymmetric in i and j, so the water and whatever it touches exchange momentum equally and oppositely:
   the ice's and the bodies' passes add the same term from their side.
 
-Where the water is coarser than the ice (``water.spacing_ratio = 2``), a water-solid pair also carries a core
-repulsion, :math:`K (1 - r/r_0)^2` along the pair for :math:`r < r_0`, with :math:`r_0` 0.6 of the mean of
-the two spacings (a pair's distance at the start is that mean) and :math:`K = 0.1 \rho_w c_0^2\,
-dx_s^{d-1}` (:func:`interface_core`). A sheet thinner than the coarse water's kernel reaches is no full wall:
-the kernel overhangs its top, the water's pressure then pushes the water particles next to it into it, and
-the pressure pair force, whose gradient vanishes at r = 0, holds nothing back at the ice's scale (without
-the core two water particles ended inside the flexural-wave tank's sheet). The core acts only on a water
-particle that has come within 0.6 of its start distance, and as a pair force it keeps momentum balanced.
+A water-ice pair (the clamps, the ice held fixed, included) also carries a core repulsion, :math:`K (1 - r/r_0)^2` along the pair for :math:`r < r_0`,
+with :math:`r_0` 0.6 of the mean of the two spacings (a pair's distance at the start is that mean) and
+:math:`K = 0.1 \rho_w c_0^2\, dx_s^{d-1}` (:func:`interface_core`), and where the water is coarser than the
+ice (``water.spacing_ratio = 2``) a pair of water and a body particle too. A sheet thinner than the coarse water's kernel
+reaches is no full wall: the kernel overhangs its top, the water's pressure then pushes the water particles
+next to it into it, and the pressure pair force, whose gradient vanishes at r = 0, holds nothing back at the
+ice's scale (without the core two water particles ended inside the flexural-wave tank's sheet). At equal
+spacings the same happens where water floods the top of a floe: there its pressure is next to nothing, so
+the pressure pair term holds nothing back either, and in the sloping structure's 14 s on water 14 water
+particles ended between the top particles of the sheet, 0.2 to 0.5 of a spacing from them. Walls and hulls
+at the ice's spacing keep the generalised wall condition alone, which holds the water off them (no water
+particle passes a wall in the dam break). The core acts only on a water particle that has come within 0.6 of
+its start distance, so water at rest beside the ice does not feel it (the equal-spacing cases' figures are
+those without it, bit for bit, over their first 800 steps), and as a pair force it keeps momentum balanced.
 
 The step is the ice's velocity Verlet (:mod:`icesph.integration.solver`): :func:`fluid_rates_kernel` moves the
 water and advances its density, and the pressure with it; :func:`fluid_momentum_kernel` closes the step.
@@ -87,9 +93,10 @@ def water_pair_func(F, kernel: str = "cubic-spline", core: bool = False):
     ``parts(xij, vij, rho_i, rho_j, m_i, m_j, p) -> (W_ij, grad_i W_ij, f_visc)``: the kernel, its gradient
     and the viscous pair force on i, all zero beyond the support; ``force(xij, vij, vol_i, vol_j, P_i, P_j,
     rho_i, rho_j, m_i, m_j, p)``: the whole pair force on i [N] (per metre in 2D) of two water particles;
-    ``pressure_force(xij, vol_i, vol_j, P_i, P_j, p)``: its pressure part, all of a water-solid pair's (the
-    water slips along the ice and the walls, as the ice does along bodies), with, where ``core`` (water
-    coarser than the ice), the interface's core repulsion (:func:`interface_core`)."""
+    ``pressure_force(xij, vol_i, vol_j, P_i, P_j, p, core_radius)``: its pressure part, all of a water-solid
+    pair's (the water slips along the ice and the walls, as the ice does along bodies), with, where ``core``,
+    the interface's core repulsion within ``core_radius`` (``p.w_ice_core_radius`` for a water-ice pair,
+    ``p.w_core_radius`` for a water-body pair: :func:`interface_core`)."""
     V = vec_type(F)
     P = sph_params_type(F)
     kern = water_kernel(F, kernel)
@@ -116,7 +123,7 @@ def water_pair_func(F, kernel: str = "cubic-spline", core: bool = False):
         return -(vol_i * vol_j * (p_i + p_j)) * gradw + f_visc
 
     @wp.func
-    def pressure_force(xij: V, vol_i: F, vol_j: F, p_i: F, p_j: F, p: P) -> V:
+    def pressure_force(xij: V, vol_i: F, vol_j: F, p_i: F, p_j: F, p: P, core_radius: F) -> V:
         """The pressure part alone: a water particle and a solid one (free slip: no viscosity across it)."""
         r2 = wp.dot(xij, xij)
         if r2 >= p.w_support_sq or r2 == F(0.0):
@@ -124,8 +131,8 @@ def water_pair_func(F, kernel: str = "cubic-spline", core: bool = False):
         r = wp.sqrt(r2)
         scale = -(vol_i * vol_j * (p_i + p_j) * kern.dwdr(r, p.w_inv_h, p.w_kernel_norm) / r)
         if wp.static(core):
-            if r < p.w_core_radius:
-                q = F(1.0) - r / p.w_core_radius
+            if r < core_radius:
+                q = F(1.0) - r / core_radius
                 scale += p.w_core_force * q * q / r
         return scale * xij
 
@@ -138,15 +145,18 @@ CORE_RADIUS = 0.6
 CORE_FORCE = 0.1
 
 
-def interface_core(model) -> tuple[float, float]:
-    """The water-solid core repulsion of a model whose water is coarser than its ice: (radius [m], force at
-    contact [N, per metre in 2D]); (0, 0) where the two spacings are equal."""
+def interface_core(model) -> tuple[float, float, float]:
+    """The water-solid core repulsion of a model with water: (radius of a pair of water and ice or a clamp
+    [m], radius of a pair of water and a body particle [m], force at contact [N, per metre in 2D]). The ice and
+    its clamps have it at any spacing ratio; a body (a wall, a hull, a structure: the generalised wall
+    condition holds the water off them) only where the water is coarser than the ice; radius 0: none."""
     ph = model.water
-    if ph is None or not ph.spacing > model.spacing * (1.0 + 1e-9):
-        return 0.0, 0.0
+    if ph is None:
+        return 0.0, 0.0, 0.0
     radius = CORE_RADIUS * 0.5 * (ph.spacing + model.spacing)
     force = CORE_FORCE * ph.material.density * ph.material.sound_speed ** 2 * model.spacing ** (model.dim - 1)
-    return radius, force
+    coarse = ph.spacing > model.spacing * (1.0 + 1e-9)
+    return radius, (radius if coarse else 0.0), force
 
 
 #: below this determinant of A_i (1 where the kernel is whole) the renormalised gradient falls back to the sum
@@ -299,7 +309,7 @@ def fluid_momentum_kernel(f: Features):
     V = vec_type(F)
     P = sph_params_type(F)
     PR, BD, FL, WK = particles_struct(F), bodies_struct(F), fields_struct(F), work_struct(F)
-    pair = water_pair_func(F, f.water_kernel, f.multires)
+    pair = water_pair_func(F, f.water_kernel, True)
     wall_pressure = wall_pressure_func(F)
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
@@ -349,7 +359,10 @@ def fluid_momentum_kernel(f: Features):
                     if j >= pr.solid_count:
                         g_rel = p.gravity - bd.acceleration[pr.body[j]]
                     pj = wall_pressure(pi, rhoi, g_rel, -xij)
-                    force += pair.pressure_force(xij, voli, mj / rhoj, pi, pj, p)
+                    core_radius = p.w_ice_core_radius  # the ice and its clamps (the ice held fixed)
+                    if j >= pr.strained_count:
+                        core_radius = p.w_core_radius
+                    force += pair.pressure_force(xij, voli, mj / rhoj, pi, pj, p, core_radius)
         acc = force / mi + p.gravity
         if p.settle_rate > F(0.0):
             if F(s.step[0] + 1) * p.step_dt < p.settle_end:

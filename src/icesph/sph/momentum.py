@@ -67,7 +67,7 @@ def momentum_kernel(f: Features):
     _, pair_tensor = pair_terms(F, f.kernel_correction, f.artificial)
     contact_normal = contact_normal_func(F)
     water_acceleration = water_forces(F)
-    water_pair = water_pair_func(F, f.water_kernel, f.multires)
+    water_pair = water_pair_func(F, f.water_kernel, True)
     wall_pressure = wall_pressure_func(F)
     artificial, hourglass, friction_on = f.artificial, f.hourglass, f.friction
     buoyancy, water, loads, substep = f.buoyancy, f.water, f.loads, f.substep
@@ -140,7 +140,8 @@ def momentum_kernel(f: Features):
                         rhoj = out.rho[j]
                         pj = w.pressure[j - pr.body_end]
                         f_water += water_pair.pressure_force(xij, mi / rhoi, pr.mass[j] / rhoj,
-                                                             wall_pressure(pj, rhoj, p.gravity, xij), pj, p)
+                                                             wall_pressure(pj, rhoj, p.gravity, xij), pj, p,
+                                                             p.w_ice_core_radius)
                         continue
                 r2 = wp.dot(xij, xij)
                 if r2 >= p.support_sq:

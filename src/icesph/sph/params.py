@@ -83,9 +83,8 @@ def sph_params_type(F):
         larger of the two phases' where they differ); w_h [m]; w_rho0: the equation of state's reference
         density [kg/m^3]; w_c0: its sound speed [m/s]; w_c0_sq = c0^2; w_alpha: the water's artificial
         viscosity [-]; w_delta: the density diffusion's delta [-]; w_speed_limit: a water particle faster
-        than this has gone unstable [m/s]; w_core_radius [m], w_core_force [N, per metre in 2D]: the
-        water-solid interface's core repulsion where the water is coarser than the ice
-        (:func:`icesph.sph.fluid.interface_core`); damp_x_lo, damp_x_hi: the inner edges of the damping zones at
+        than this has gone unstable [m/s]; w_ice_core_radius, w_core_radius [m], w_core_force [N, per metre
+        in 2D]: the water-ice and water-body pairs' core repulsion (:func:`icesph.sph.fluid.interface_core`); damp_x_lo, damp_x_hi: the inner edges of the damping zones at
         the tank's two ends along x [m]; damp_length: their length [m] (0: none); damp_rate: the
         relaxation rate at the outer edge [1/s]; settle_rate: every water particle's relaxation rate [1/s]
         while the time is below settle_end [s].
@@ -140,6 +139,7 @@ def sph_params_type(F):
         w_alpha: F
         w_delta: F
         w_speed_limit: F
+        w_ice_core_radius: F
         w_core_radius: F
         w_core_force: F
         damp_x_lo: F

@@ -195,8 +195,9 @@ def test_the_build_marks_the_rows_that_meet_the_solid(search, device):
 
 
 @pytest.mark.parametrize("name,steps,extra", [
-    ("icebreaker", 150, ()),  # 3D: hull with Coulomb friction, clamps, most of the hull away from the ice
-    ("icebreaker", 150, ("numerics.neighbor_search=cells",)),
+    # 3D: hull with Coulomb friction, clamps, most of the hull away from the ice (the cell walk's marks: the
+    # test above, and the cell walk's run against the list's)
+    ("icebreaker", 150, ()),
     ("sloping-structure", 600, ("numerics.neighbor_skin=0.01",)),  # 2D, rebuilt within the run
     ("flexural-wave", 60, ("water.ice_substeps=3",)),  # water as particles, the ice's steps between the water's
 ])

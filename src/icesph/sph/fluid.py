@@ -58,8 +58,9 @@ the pressure pair term holds nothing back either, and in the sloping structure's
 particles ended between the top particles of the sheet, 0.2 to 0.5 of a spacing from them. Walls and hulls
 at the ice's spacing keep the generalised wall condition alone, which holds the water off them (no water
 particle passes a wall in the dam break). The core acts only on a water particle that has come within 0.6 of
-its start distance, so water at rest beside the ice does not feel it (the equal-spacing cases' figures are
-those without it, bit for bit, over their first 800 steps), and as a pair force it keeps momentum balanced.
+its start distance, so water at rest beside the ice does not feel it (the quick variants of the shipped water
+cases, the slope's aside, give the figures they gave without it, bit for bit, over their first 800 steps), and
+as a pair force it keeps momentum balanced.
 
 The step is the ice's velocity Verlet (:mod:`icesph.integration.solver`): :func:`fluid_rates_kernel` moves the
 water and advances its density, and the pressure with it; :func:`fluid_momentum_kernel` closes the step.

@@ -92,10 +92,7 @@ def body_impulse_kernel(f: Features):
         # pairs only, and with none (no water, or an ice step between the water's) it is skipped
         walk = nb_meets_solid(nbr, i)
         if wp.static(water):
-            if wp.static(substep):
-                if p.water_pairs != 0:
-                    walk = True
-            else:
+            if p.water_pairs != 0:
                 walk = True
         nb_groups = nbr.groups
         if not walk:

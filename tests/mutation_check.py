@@ -240,6 +240,24 @@ MUTATIONS = [
     ("interface-core-linear", "interface core (coarse water on fine ice)", "the core's force falls as (1 - r/r0), "
      "not its square", "src/icesph/sph/fluid.py", "scale += p.w_core_force * q * q / r",
      "scale += p.w_core_force * q / r", [WATER_PAIRS]),
+    ("ghost-sign", "the far face (water coarser than a thin floe)", "the columns pull the water towards the "
+     "face", "src/icesph/sph/fluid.py", "return (-weight * vol_w * vol_k", "return (weight * vol_w * vol_k",
+     [WATER_PAIRS]),
+    ("ghost-reaction-off", "the far face (water coarser than a thin floe)", "the ice takes no reaction of the "
+     "columns' push", "src/icesph/sph/momentum.py", "f_water -= ghost_force(", "f_water -= F(0.0) * ghost_force(",
+     [WATER_PAIRS]),
+    ("ghost-divergence-off", "the far face (water coarser than a thin floe)", "the columns left out of the "
+     "water's density rate", "src/icesph/sph/fluid.py", "div += wp.dot(vi - vj, ghost_gradient(",
+     "div += F(0.0) * wp.dot(vi - vj, ghost_gradient(", [WATER_PAIRS]),
+    ("ghost-face-at-centre", "the far face (water coarser than a thin floe)", "the column starts at the top "
+     "particle's centre, not at the face half a spacing above it", "src/icesph/sph/fluid.py",
+     "d = x_w - (x_k + (F(0.5) * p.cell) * n_k)", "d = x_w - x_k", [WATER_PAIRS]),
+    ("ghost-hydrostatic-sign", "the far face (water coarser than a thin floe)", "the pressure rises up the "
+     "column", "src/icesph/sph/fluid.py", "* w0 + rho_w * wp.dot(g, n_k) * along", "* w0 - rho_w * wp.dot(g, n_k) * along",
+     [WATER_PAIRS]),
+    ("ghost-cover-off", "the far face (water coarser than a thin floe)", "the water beside a floe takes its columns' "
+     "push too", "src/icesph/sph/fluid.py", "wp.clamp(F(1.5) - cover_d / p.cell, F(0.0), F(1.0))", "F(1.0)",
+     [WATER_PAIRS]),
     ("interface-core-equal-off", "interface core (water on ice, equal spacings)", "no core between the water and "
      "the ice at equal spacings", "src/icesph/sph/fluid.py", "return radius, (radius if coarse else 0.0), force",
      "return (radius if coarse else 0.0), (radius if coarse else 0.0), force", [WATER_PAIRS]),

@@ -265,11 +265,137 @@ def test_water_coarser_than_the_ice_is_held_off_it_by_the_interface_core(device)
     core = (np.arange(len(allx)) < len(xi)) & (r < r0)
     assert core.sum() == 2
     force += np.sum((k * (1 - r[core] / r0) ** 2 / r[core])[:, None] * d[core], axis=0)
+    # the block (5 particles, 0.05 m) is thinner than the water's kernel (2 h_w = 0.08 m): above each particle
+    # of its top face, ghosts at dx, 2 dx, ... 8 dx of its volume fill the kernel as thicker ice would, at the
+    # pressure a solid particle there shows the water (here 2 p: no gravity); those in reach are all above
+    # the face's inner columns, whose normal is straight up, and the lifted particle lies within a column
     assert force[1] < 0.0  # pushed back down, away from the ice
     assert a[ns + lifted] == pytest.approx(force / m[ns + lifted], rel=1e-5, abs=1e-9)
     on_ice = np.sum(m[:ns, None] * a[:ns], axis=0)
     on_water = np.sum(m[ns:, None] * a[ns:], axis=0)
     assert np.abs(on_ice + on_water).max() < 1e-9 * abs(on_ice[1])
+
+
+def _columns(xw_i, xi, h, rho_w, p_w, g):
+    """The far face's columns above the top face (y = max) of an ice block below water particle ``xw_i``, every
+    column's normal straight up: (G, f / V_w), summed over the columns, G = (V_k / dx) W(|x_w - x_s|) n, x_s the
+    face above column k, f / V_w = -(V_k / dx) int_0^inf (p_w + P(t)) (-dW/dt) dt n, P(t) the pressure a solid
+    particle at x_s + t n shows the water; the integral on a fine grid (the solver takes W's integral along the
+    column by three Gauss points, which differ from it by less than the tests' tolerances here)."""
+    top = xi[:, 1].max()
+    n = np.array([0.0, 1.0, 0.0])
+    t = np.linspace(0.0, 2 * h, 20001)
+    grad, push = np.zeros(3), np.zeros(3)
+    for xk in np.unique(np.round(xi[:, 0], 6)):
+        xs = np.array([xk, top + 0.5 * DX, 0.0])
+        r0 = np.linalg.norm(xw_i - xs)
+        if r0 >= 2 * h:
+            continue
+        grad += DX * _w(r0, h, 2) * n  # V_k / dx = dx in 2D
+        pts = xs + t[:, None] * n
+        wt = _w(np.linalg.norm(xw_i - pts, axis=1), h, 2)
+        pressure = p_w + p_w + rho_w * (-g) * (pts[:, 1] - xw_i[1])
+        dwdt = np.gradient(wt, t)
+        push += -DX * max(np.trapezoid(pressure * (-dwdt), t), 0.0) * n
+    return grad, push
+
+
+G = 9.81
+
+
+def _floe_on_coarse_water(device, x_lo, x_hi):
+    """A block of ice from x_lo to x_hi, 0.02 m thick (y 0.1 to 0.12), on water 0.2 m wide and 0.1 m deep at
+    twice its spacing, 2 kg/m^3 over rho0 (800 Pa), with gravity: (xi, xw, model, accelerations at t = 0)."""
+    ice = LinearElastic(density=900.0, youngs_modulus=1e6, poisson_ratio=0.3)
+    xi = lattice_box([x_lo, 0.1, 0], [x_hi, 0.12, 0], DX, 2)
+    xw = lattice_box([0.0, 0.0, 0], [0.2, 0.1, 0], 2 * DX, 2)
+    b = _builder(material=ice)
+    b.add_solid(xi)
+    b.add_water(xw, RHO0 + 2.0, material=_fluid(), spacing=2 * DX, h_over_dx=HW, kernel="wendland-c2")
+    model, solver, s, _ = _solver(b, (0.0, -G, 0.0), 1e-5, device)
+    return xi, xw, model, s.particle_a.numpy()
+
+
+def _pair_force(xw_i, xi, xw):
+    """The pressure pair force on the water particle at ``xw_i`` of :func:`_floe_on_coarse_water` from the ice
+    (at Adami's pressure, p_i + rho_i g.(x_w - x_i)) and the water, by hand."""
+    p, rho, h, vi = C0**2 * 2.0, RHO0 + 2.0, HW * 2 * DX, (2 * DX) ** 2
+    force = np.zeros(3)
+    for xs, vols in ((xi, DX * DX), (xw, vi)):
+        d = xw_i - xs
+        r = np.linalg.norm(d, axis=1)
+        near = (r > 0) & (r < 2 * h)
+        grad = (_dwdr(r[near], h, 2) / r[near])[:, None] * d[near]
+        pj = np.full(near.sum(), p)
+        if xs is xi:
+            pj = p + rho * (-G) * (xs[near, 1] - xw_i[1])
+        force += -np.sum((vi * vols * (p + pj))[:, None] * grad, axis=0)
+    return force
+
+
+def test_the_far_face_above_ice_thinner_than_the_water_s_kernel_pushes_the_water_under_it(device):
+    # a block of ice 0.02 m thick on water at twice its spacing, whose kernel reaches 0.08 m, past the block's
+    # top: a water particle under it takes, besides the pair terms, the push of the ice that is not there, as
+    # columns above the top face's particles (module text of icesph.sph.fluid, the far face); the ice takes the
+    # same forces back. The columns in reach are all the face's inner ones, whose normal is straight up, and the
+    # particle lies under a column (its cover is whole)
+    xi, xw, model, a = _floe_on_coarse_water(device, 0.0, 0.2)
+    assert np.isclose(xi[:, 1].max(), 0.115)
+    m = model.particle_mass.numpy()
+    ns = model.solid_count
+    i = int(np.argmin(np.linalg.norm(xw - [0.11, 0.09, 0], axis=1)))
+    pairs = _pair_force(xw[i], xi, xw)
+    push = (2 * DX) ** 2 * _columns(xw[i], xi, HW * 2 * DX, RHO0 + 2.0, C0**2 * 2.0, G)[1]
+    # the far face pushes it down, by 1% of the whole pair force and more (a hundred times the tolerance below)
+    assert push[1] < -0.01 * np.linalg.norm(pairs + push)
+    assert a[ns + i] == pytest.approx((pairs + push) / m[ns + i] + [0.0, -G, 0.0], rel=1e-4, abs=1e-9)
+    on_ice = np.sum(m[:ns, None] * a[:ns], axis=0) - m[:ns].sum() * np.array([0.0, -G, 0.0])
+    on_water = np.sum(m[ns:, None] * a[ns:], axis=0) - m[ns:].sum() * np.array([0.0, -G, 0.0])
+    assert np.abs(on_ice + on_water).max() < 1e-9 * abs(on_ice[1])
+
+
+def test_the_water_beside_a_thin_floe_takes_no_push_of_its_far_face(device):
+    # the far face's columns act on the water under the face only: a water particle beside a floe 0.08 m wide,
+    # 0.05 m past its last column and below its top, within the water's kernel of the columns near the floe's
+    # end, takes the pair terms alone (its kernel reaches over the floe through the air of its own surface)
+    xi, xw, model, a = _floe_on_coarse_water(device, 0.06, 0.14)
+    m = model.particle_mass.numpy()
+    ns = model.solid_count
+    i = int(np.argmin(np.linalg.norm(xw - [0.19, 0.09, 0], axis=1)))
+    face = np.array([[xk, xi[:, 1].max() + 0.5 * DX, 0.0] for xk in np.unique(np.round(xi[:, 0], 6))])
+    # the two columns at the floe's end are in reach
+    assert np.linalg.norm(face[-2:] - xw[i], axis=1).max() < 2 * HW * 2 * DX
+    assert a[ns + i] == pytest.approx(_pair_force(xw[i], xi, xw) / m[ns + i] + [0.0, -G, 0.0], rel=1e-5, abs=1e-9)
+
+
+def test_the_far_face_above_ice_thinner_than_the_water_s_kernel_enters_its_density_rate(device):
+    # a block of ice 0.02 m thick moving down at 0.1 m/s onto water at rest at twice its spacing, whose kernel
+    # reaches 0.08 m: a water particle's density rate is rho_i sum_j V_j (v_i - v_j).grad W_ij over the ice
+    # plus rho_i (v_i - v_k).G over the far face's columns, each moving with its particle, so that the far
+    # face's push (the test above) does the work the density accounts for
+    ice = LinearElastic(density=900.0, youngs_modulus=1e6, poisson_ratio=0.3)
+    xi = lattice_box([0.0, 0.1, 0], [0.2, 0.12, 0], DX, 2)
+    xw = lattice_box([0.0, 0.0, 0], [0.2, 0.1, 0], 2 * DX, 2)
+    u = np.array([0.0, -0.1, 0.0])
+    b = _builder(material=ice)
+    b.add_solid(xi, velocity=u)
+    b.add_water(xw, RHO0, material=_fluid(delta=0.0), spacing=2 * DX, h_over_dx=HW, kernel="wendland-c2")
+    dt = 1.0e-7
+    model, solver, s, o = _solver(b, (0.0, -9.81, 0.0), dt, device)
+    solver.step(s, o)
+    ns = model.solid_count
+    rate = (o.particle_rho.numpy()[ns:] - s.particle_rho.numpy()[ns:]) / dt
+    h = HW * 2 * DX
+    i = int(np.argmin(np.linalg.norm(xw - [0.11, 0.09, 0], axis=1)))
+    d = xw[i] - xi
+    r = np.linalg.norm(d, axis=1)
+    near = (r > 0) & (r < 2 * h)
+    grad = (_dwdr(r[near], h, 2) / r[near])[:, None] * d[near]
+    ice_part = RHO0 * DX * DX * np.sum(grad @ (-u))
+    column_part = RHO0 * _columns(xw[i], xi, h, RHO0, 0.0, 9.81)[0] @ (-u)
+    # the ice coming down compresses the water; the columns' part is 1% of it and more, ten times the tolerance
+    assert column_part > 0.01 * ice_part > 0.0
+    assert rate[i] == pytest.approx(ice_part + column_part, rel=1e-3)
 
 
 def test_water_at_the_ice_s_spacing_is_held_off_the_ice_by_the_core_but_not_off_a_wall(device):

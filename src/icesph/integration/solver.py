@@ -151,6 +151,10 @@ def _default_max_neighbors(dim: int, h_over_dx: float) -> int:
 #: a test turns it off to show that the skip changes no figure
 MARK_SOLID_ROWS = True
 
+#: whether water coarser than the ice sees the far face's columns above a thin sheet (:mod:`icesph.sph.fluid`);
+#: the benchmark turns it off to time what they cost
+FAR_FACE = True
+
 #: capacity of the neighbour lists over the most neighbours a particle has at the start: room for the
 #: compression and the contacts a run brings (ice compresses by well under 1%; pieces that meet stay at about
 #: the lattice's density); an overflow stops the run and says so (:meth:`Solver.check`)
@@ -214,6 +218,10 @@ def run_features(model: Model, options: SolverOptions, substeps: int = 1) -> Fea
         water=model.water is not None, multires=_water_radius(model) is not None, loads=model.has_loads,
         search=options.neighbor_search, water_kernel=model.water.kernel if model.water is not None else "cubic-spline",
         water_diffusion=model.water.material.diffusion_form if model.water is not None else "fourtakas",
+        # the far face's ghosts where the coarse water's kernel reaches past a sheet: at the ice's spacing the
+        # kernel (4 dx) spans a sheet four particles thick, the thinnest a shipped case runs with water
+        water_ghosts=(FAR_FACE and model.water is not None and model.solid_count > 0
+                      and model.water.spacing > model.spacing * (1.0 + 1e-9)),
         substep=substeps > 1 and model.water is not None,
     )
 
@@ -375,6 +383,9 @@ class Solver:
             p.w_ice_core_radius = F(ice_core_radius)
             p.w_core_radius = F(core_radius)
             p.w_core_force = F(core_force)
+            # up, against gravity (none without it: no face is a top, and the ghosts are off)
+            up = up_axis(options.gravity)[0] if any(g != 0.0 for g in options.gravity) else (0.0, 0.0, 0.0)
+            p.w_up = V(*[F(c) for c in up])
             lo, hi = fluid.damping_x
             big = 1.0e30
             p.damp_x_lo = F(max(lo, -big))

@@ -62,6 +62,28 @@ its start distance, so water at rest beside the ice does not feel it (the quick 
 cases, the slope's aside, give the figures they gave without it, bit for bit, over their first 800 steps), and
 as a pair force it keeps momentum balanced.
 
+The far face. Water coarser than the ice (``water.spacing_ratio = 2``, the 3D default) reaches 2 h_w = 8 ice
+spacings, past the top of a sheet thinner than that. Above the sheet there is air, so a water particle under
+it finds its kernel cut off there, as at a free surface: the pressure pair term then pushes it up into the
+sheet, and the sheet, which takes that term's reaction, gets less of the water's pressure than its weight
+would take from water at rest (a floe four ice particles thick sank by 3.3% of its draft in 2D and 7.0% in
+3D). Where the water is coarser than the ice, the ice that is not there is put back for the water's kernel:
+above each particle k of a top face (outward normal n_k, the negative of ``surface_dir``, within about 25
+degrees of up) a column of k's cross-section dx^(d-1) rises from the face, x_s = x_k + dx/2 n_k, filled with ice
+at the pressure a solid particle there would show the water (p_i + rho_i g.(x - x_i)). Ghost particles at the
+ice's spacing up the column would sum grad W over the column; as an integral its part along n_k is exact,
+(V_k / dx) W(|x_i - x_s|), one kernel value a column, and its part across the column, which cancels between the
+columns on either side of a particle under a flat face, is dropped (:func:`ghost_column_func`). The water
+particle takes the column's pressure force, never a pull, and k its reaction, and the column enters the water
+particle's velocity divergence as moving with k, so that the push does the work that the density accounts
+for (without that the water under a floe jittered at 0.1 m/s). A column's weight falls to zero as the normal
+tilts from about 25 to 45 degrees off up (a floe's corners); a water particle's ``cover``
+(:func:`ghost_cover_func`) falls from 1 under the face to 0 a spacing beyond its last column, so that the water
+beside a floe, whose kernel reaches over the floe's top through the air of its own free surface, takes none.
+The columns assume a dry top: on a floe awash they add to the water on it. At the ice's spacing the water's
+kernel (4 dx) spans a sheet four particles thick, the thinnest a shipped case runs on such water, and the
+columns are off.
+
 The step is the ice's velocity Verlet (:mod:`icesph.integration.solver`): :func:`fluid_rates_kernel` moves the
 water and advances its density, and the pressure with it; :func:`fluid_momentum_kernel` closes the step.
 """
@@ -78,7 +100,7 @@ from .kernel_function import cubic_spline, wendland_c2
 from .params import Features, sph_params_type
 from .work import work_struct
 
-__all__ = ["water_kernel", "water_pair_func", "interface_core", "fluid_density_gradient_kernel", "fluid_rates_kernel",
+__all__ = ["water_kernel", "water_pair_func", "ghost_column_func", "interface_core", "fluid_density_gradient_kernel", "fluid_rates_kernel",
            "fluid_momentum_kernel"]
 
 
@@ -138,6 +160,109 @@ def water_pair_func(F, kernel: str = "cubic-spline", core: bool = False):
         return scale * xij
 
     return DeviceFunctions(parts=parts, force=force, pressure_force=pressure_force)
+
+
+#: a face of the ice continues as ghosts where its outward normal is close to up (the top of a floe or a sheet;
+#: not its corners and edges, beside which the water stands, nor its bottom, which it wets): a column's weight
+#: rises from 0 where the normal's upward part is GHOST_MIN_UP to 1 where it is GHOST_FULL_UP
+GHOST_MIN_UP = 0.7
+GHOST_FULL_UP = 0.9
+
+
+#: the 3-point Gauss-Legendre rule on [0, 1] (points, weights): the kernel's integral along a column of the far face
+GAUSS_T1, GAUSS_T2, GAUSS_T3 = 0.1127016653792583, 0.5, 0.8872983346207417
+GAUSS_W1, GAUSS_W2 = 0.2777777777777778, 0.4444444444444444
+
+
+@functools.cache
+def ghost_column_func(F, kernel: str = "cubic-spline"):
+    """The far face (module text): the ice that a sheet thinner than the water's kernel lacks above particle k of
+    its top face, as a column of k's cross-section dx^(d-1) from the face, x_s = x_k + dx/2 n_k, upwards along
+    k's outward normal ``n_k`` (zero inside the ice), filled with ice at the pressure a solid particle there
+    would show water particle w (:mod:`icesph.boundaries.wall_pressure`). Along the column the sum of grad W
+    over ghosts at the ice's spacing becomes an integral whose part along n_k is exact:
+    (V_k / dx) int_0^inf grad_w W(x_w - x_s - t n) dt . n = (V_k / dx) W(|x_w - x_s|); the part across the column
+    is dropped (under a flat face it cancels between the columns on either side of w). Zero where n_k is not
+    up (weight 0 to 1 from GHOST_MIN_UP to GHOST_FULL_UP), where k does not lie above w, or beyond the kernel.
+
+    ``gradient(x_w, x_k, n_k, vol_k, cover, p) -> G``: the column's (V_k / dx) W_ws n_k times its weight and w's
+    ``cover`` (:func:`ghost_cover_func`), which w's density rate takes as (v_w - v_k).G, the column moving with k;
+    ``force(x_w, x_k, n_k, vol_k, vol_w, p_w, rho_w, g, cover, p) -> f`` [N, per metre in 2D]: the pressure
+    force on w, -V_w (V_k / dx) int_0^inf (p_w + P_g(t)) (-d/dt W) dt n_k, P_g(t) = p_w + rho_w g.(x_s + t n - x_w),
+    the linear part by parts (W's integral along the column by three Gauss points), never below zero (a ghost
+    pushes, it does not pull); its reaction belongs to k."""
+    V = vec_type(F)
+    P = sph_params_type(F)
+    kern = water_kernel(F, kernel)
+    wall_pressure = wall_pressure_func(F)
+
+    @wp.func
+    def weight_of(x_w: V, x_k: V, n_k: V, cover: F, p: P) -> F:
+        if cover <= F(0.0):
+            return F(0.0)
+        if wp.dot(n_k, x_k - x_w) <= F(0.0):
+            return F(0.0)
+        return cover * wp.clamp((wp.dot(n_k, p.w_up) - F(GHOST_MIN_UP)) / F(GHOST_FULL_UP - GHOST_MIN_UP),
+                                F(0.0), F(1.0))
+
+    @wp.func
+    def gradient(x_w: V, x_k: V, n_k: V, vol_k: F, cover: F, p: P) -> V:
+        weight = weight_of(x_w, x_k, n_k, cover, p)
+        if weight <= F(0.0):
+            return V()
+        d = x_w - (x_k + (F(0.5) * p.cell) * n_k)
+        r2 = wp.dot(d, d)
+        if r2 >= p.w_support_sq:
+            return V()
+        return (weight * vol_k / p.cell * kern.w(wp.sqrt(r2), p.w_inv_h, p.w_kernel_norm)) * n_k
+
+    @wp.func
+    def force(x_w: V, x_k: V, n_k: V, vol_k: F, vol_w: F, p_w: F, rho_w: F, g: V, cover: F, p: P) -> V:
+        weight = weight_of(x_w, x_k, n_k, cover, p)
+        if weight <= F(0.0):
+            return V()
+        x_s = x_k + (F(0.5) * p.cell) * n_k
+        d = x_s - x_w
+        r2 = wp.dot(d, d)
+        if r2 >= p.w_support_sq:
+            return V()
+        w0 = kern.w(wp.sqrt(r2), p.w_inv_h, p.w_kernel_norm)
+        # where the column leaves the kernel: (s + t)^2 + rho^2 = (2h)^2
+        s_n = wp.dot(d, n_k)
+        t_max = wp.sqrt(wp.max(p.w_support_sq - (r2 - s_n * s_n), F(0.0))) - s_n
+        # int_0^t_max W dt, by three Gauss points
+        along = t_max * (F(GAUSS_W1) * kern.w(wp.length(d + (F(GAUSS_T1) * t_max) * n_k), p.w_inv_h, p.w_kernel_norm)
+                         + F(GAUSS_W2) * kern.w(wp.length(d + (F(GAUSS_T2) * t_max) * n_k), p.w_inv_h, p.w_kernel_norm)
+                         + F(GAUSS_W1) * kern.w(wp.length(d + (F(GAUSS_T3) * t_max) * n_k), p.w_inv_h, p.w_kernel_norm))
+        # int (p_w + P_g) (-dW/dt) dt = (p_w + P_g(0)) W(0) + rho_w (g.n) int W dt
+        push = (p_w + wall_pressure(p_w, rho_w, g, d)) * w0 + rho_w * wp.dot(g, n_k) * along
+        return (-weight * vol_w * vol_k / p.cell * wp.max(push, F(0.0))) * n_k
+
+    return DeviceFunctions(force=force, gradient=gradient)
+
+
+@functools.cache
+def ghost_cover_func(F):
+    """``cover_term(x_w, x_k, n_k, p) -> d``: how far (across the column, [m]) water particle w lies from the
+    column below ice particle k of a top face (``n_k`` its outward normal), where k lies above w; a large
+    number elsewhere. A water particle's cover is 1 - (min d - dx/2) / dx, clipped to [0, 1]: 1 under the
+    floe, falling to 0 a spacing past its last column (water beside a floe, whose kernel reaches over the
+    floe's top through the air, takes no ghosts; it has its own free surface there)."""
+    V = vec_type(F)
+    P = sph_params_type(F)
+
+    @wp.func
+    def cover_term(x_w: V, x_k: V, n_k: V, p: P) -> F:
+        far = F(1.0e30)
+        if wp.dot(n_k, p.w_up) < F(GHOST_MIN_UP):
+            return far
+        d = x_k - x_w
+        along = wp.dot(d, n_k)
+        if along <= F(0.0):
+            return far
+        return wp.length(d - along * n_k)
+
+    return cover_term
 
 
 #: the interface's core radius over the mean of the two phases' spacings, and its force at contact over
@@ -233,6 +358,9 @@ def fluid_rates_kernel(f: Features):
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
     renormalised = f.water_diffusion == "renormalised"
     substep = f.substep
+    ghosts = f.water_ghosts
+    cover_term = ghost_cover_func(F)
+    ghost_gradient = ghost_column_func(F, f.water_kernel).gradient
 
     @wp.kernel(module="unique", enable_backward=False)
     def fluid_rates(
@@ -253,6 +381,7 @@ def fluid_rates_kernel(f: Features):
         rhoi = s.rho[i]
         div = F(0.0)
         diffusion = F(0.0)
+        cover_d = F(1.0e30)
         nb_ci = nb_home(nbr, i)
         nb_xri = nb_ref(nbr, i)
         for nb_g in range(nbr.groups):
@@ -271,6 +400,9 @@ def fluid_rates_kernel(f: Features):
                 r2 = wp.dot(xij, xij)
                 if r2 >= p.w_support_sq:
                     continue
+                if wp.static(ghosts):
+                    if j < pr.solid_count:
+                        cover_d = wp.min(cover_d, cover_term(xmi, xmj, -w.surface_dir[j], p))
                 r = wp.sqrt(r2)
                 dwdr = kern.dwdr(r, p.w_inv_h, p.w_kernel_norm)
                 gradw = (dwdr / r) * xij
@@ -285,6 +417,10 @@ def fluid_rates_kernel(f: Features):
                 rhoj = s.rho[j]
                 volj = pr.mass[j] / rhoj
                 div += volj * wp.dot(vi - vj, gradw)
+                if wp.static(ghosts):
+                    if j < pr.solid_count:
+                        div += wp.dot(vi - vj, ghost_gradient(xmi, xmj, -w.surface_dir[j], volj,
+                                                              w.ghost_cover[i - pr.body_end], p))
                 if j >= pr.body_end:
                     dynamic = F(0.0)
                     if wp.static(renormalised):
@@ -299,6 +435,8 @@ def fluid_rates_kernel(f: Features):
         out.rho[i] = rho_new
         out.x[i] = s.x[i] + p.dt * vi
         w.pressure[i - pr.body_end] = p.w_c0_sq * (rho_new - p.w_rho0)
+        if wp.static(ghosts):
+            w.ghost_cover[i - pr.body_end] = wp.clamp(F(1.5) - cover_d / p.cell, F(0.0), F(1.0))
 
     return fluid_rates
 
@@ -312,6 +450,8 @@ def fluid_momentum_kernel(f: Features):
     PR, BD, FL, WK = particles_struct(F), bodies_struct(F), fields_struct(F), work_struct(F)
     pair = water_pair_func(F, f.water_kernel, True)
     wall_pressure = wall_pressure_func(F)
+    ghost_force = ghost_column_func(F, f.water_kernel).force
+    ghosts = f.water_ghosts
     NB = neighbor_struct(F)
     nb_home, nb_ref, nb_span, nb_pick = neighbor_access(f.dim, F, f.search, f.multires)
 
@@ -364,6 +504,10 @@ def fluid_momentum_kernel(f: Features):
                     if j >= pr.strained_count:
                         core_radius = p.w_core_radius
                     force += pair.pressure_force(xij, voli, mj / rhoj, pi, pj, p, core_radius)
+                    if wp.static(ghosts):
+                        if j < pr.solid_count:
+                            force += ghost_force(xi, out.x[j], -w.surface_dir[j], mj / rhoj, voli, pi, rhoi,
+                                                 p.gravity, w.ghost_cover[i - pr.body_end], p)
         acc = force / mi + p.gravity
         if p.settle_rate > F(0.0):
             if F(s.step[0] + 1) * p.step_dt < p.settle_end:

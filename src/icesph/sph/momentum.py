@@ -47,7 +47,7 @@ from ..neighbors.access import neighbor_access, neighbor_struct
 from ..state import bodies_struct, fields_struct, particles_struct
 from ..types import mat_type, vec_type
 from ..water.buoyancy import water_forces
-from .fluid import water_pair_func
+from .fluid import ghost_column_func, water_pair_func
 from .kernel_function import cubic_spline
 from .loads import load_travel_func
 from .pair import contact_normal_func, pair_terms
@@ -68,6 +68,8 @@ def momentum_kernel(f: Features):
     contact_normal = contact_normal_func(F)
     water_acceleration = water_forces(F)
     water_pair = water_pair_func(F, f.water_kernel, True)
+    ghost_force = ghost_column_func(F, f.water_kernel).force
+    ghosts = f.water_ghosts
     wall_pressure = wall_pressure_func(F)
     artificial, hourglass, friction_on = f.artificial, f.hourglass, f.friction
     buoyancy, water, loads, substep = f.buoyancy, f.water, f.loads, f.substep
@@ -142,6 +144,10 @@ def momentum_kernel(f: Features):
                         f_water += water_pair.pressure_force(xij, mi / rhoi, pr.mass[j] / rhoj,
                                                              wall_pressure(pj, rhoj, p.gravity, xij), pj, p,
                                                              p.w_ice_core_radius)
+                        if wp.static(ghosts):
+                            # the reaction of the ghosts above this particle's face on the water particle
+                            f_water -= ghost_force(out.x[j], xi, -w.surface_dir[i], mi / rhoi, pr.mass[j] / rhoj,
+                                                   pj, rhoj, p.gravity, w.ghost_cover[j - pr.body_end], p)
                         continue
                 r2 = wp.dot(xij, xij)
                 if r2 >= p.support_sq:

@@ -32,6 +32,8 @@ class Features:
     loads: the case has external loads on the ice; search: the neighbour search ("list" or "cells");
     water_kernel: the kernel of every pair with a water particle in it (:data:`icesph.sph.kernel_function.KERNELS`);
     water_diffusion: the density diffusion's form (:data:`icesph.materials.fluid.DIFFUSION_FORMS`);
+    water_ghosts: the ice's top face continues upwards as columns of ghost ice for the water's kernel, which
+    reaches past a thin sheet where the water is coarser than the ice (:mod:`icesph.sph.fluid`, the far face);
     substep: the ice takes several steps within one of the water's (:mod:`icesph.integration.solver`): the
     water's load on the ice is held between the water's steps, and the water sees the ice's mean motion over
     its step.
@@ -51,6 +53,7 @@ class Features:
     search: str = "list"
     water_kernel: str = "cubic-spline"
     water_diffusion: str = "fourtakas"
+    water_ghosts: bool = False
     substep: bool = False
 
 
@@ -84,7 +87,9 @@ def sph_params_type(F):
         density [kg/m^3]; w_c0: its sound speed [m/s]; w_c0_sq = c0^2; w_alpha: the water's artificial
         viscosity [-]; w_delta: the density diffusion's delta [-]; w_speed_limit: a water particle faster
         than this has gone unstable [m/s]; w_ice_core_radius, w_core_radius [m], w_core_force [N, per metre
-        in 2D]: the water-ice and water-body pairs' core repulsion (:func:`icesph.sph.fluid.interface_core`); damp_x_lo, damp_x_hi: the inner edges of the damping zones at
+        in 2D]: the water-ice and water-body pairs' core repulsion (:func:`icesph.sph.fluid.interface_core`); w_up: the
+        unit vector against gravity (zero without gravity), which the far face's columns rise along
+        (:func:`icesph.sph.fluid.ghost_column_func`); damp_x_lo, damp_x_hi: the inner edges of the damping zones at
         the tank's two ends along x [m]; damp_length: their length [m] (0: none); damp_rate: the
         relaxation rate at the outer edge [1/s]; settle_rate: every water particle's relaxation rate [1/s]
         while the time is below settle_end [s].
@@ -142,6 +147,7 @@ def sph_params_type(F):
         w_ice_core_radius: F
         w_core_radius: F
         w_core_force: F
+        w_up: V
         damp_x_lo: F
         damp_x_hi: F
         damp_length: F

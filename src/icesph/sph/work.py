@@ -17,7 +17,7 @@ __all__ = ["work_struct", "allocate_work", "CARRIED"]
 #: the work arrays that one step leaves for the next, which a checkpoint must keep besides the State (the
 #: others are rebuilt within a step before they are read)
 CARRIED = ("art_stress", "stress_term", "shear_stiffness", "body_impulse", "dry_top", "hourglass", "surface_dir",
-           "pressure", "water_impulse", "water_force")
+           "pressure", "water_impulse", "water_force", "ghost_cover")
 
 
 @functools.cache
@@ -38,7 +38,8 @@ def work_struct(F):
     water_impulse: the water's impulse on each of them since the last output [N s]
     (body_end); water_speed: the largest water speed since the last output [m/s] (1,); density_gradient: the
     renormalised gradient of the water's density [kg/m^4] (water, from ``body_end``; the renormalised
-    diffusion only). With the ice's steps inside the water's (``Features.substep``): water_force: the water's
+    diffusion only); ghost_cover: how far a water particle lies under the top face of ice thinner than its kernel,
+    0 to 1 (water, from ``body_end``; the far face's ghosts only: :func:`icesph.sph.fluid.ghost_cover_func`). With the ice's steps inside the water's (``Features.substep``): water_force: the water's
     force on each ice particle at the water's last step, which the ice's steps between hold [N, per metre in
     2D] (ice); x_macro: the positions of the ice and the bodies at the start of the water's step [m] (body_end).
     """
@@ -62,6 +63,7 @@ def work_struct(F):
         water_impulse: wp.array(dtype=V)
         water_speed: wp.array(dtype=F)
         density_gradient: wp.array(dtype=V)
+        ghost_cover: wp.array(dtype=F)
         water_force: wp.array(dtype=V)
         x_macro: wp.array(dtype=V)
 
@@ -98,6 +100,8 @@ def allocate_work(model, features) -> dict:
         out["water_speed"] = z(1, F)
         if features.water_diffusion == "renormalised":
             out["density_gradient"] = z(model.water_count, V)
+        if features.water_ghosts:
+            out["ghost_cover"] = z(model.water_count, F)
         if features.substep:
             out["water_force"] = z(ns, V)
             out["x_macro"] = z(nb, V)

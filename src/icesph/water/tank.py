@@ -295,8 +295,9 @@ def add_water_tank(cfg, builder, g: float, laid: np.ndarray | None = None, veloc
 
 def thin_ice_note(model, gravity) -> str | None:
     """A line for the run's log where the water, coarser than the ice, reaches past the ice's thinnest column
-    (2 h_w above the column's height along the up axis): such ice takes less of the water's pressure than
-    thicker ice would, so a floe sinks below its draft by a few per cent (docs/validation/water.md); else None."""
+    (2 h_w above the column's height along the up axis): the far face's columns (icesph.sph.fluid) then stand
+    in for the ice that is not there, and a floe still leaves its draft by more than at equal spacing
+    (docs/results/hydrostatic_tank_coarse_floe.md); else None."""
     from .buoyancy import up_axis
 
     ph = model.water
@@ -318,7 +319,7 @@ def thin_ice_note(model, gravity) -> str | None:
     if reach <= thinnest * (1.0 + 1e-9):
         return None
     return (f"note: the water's kernel reaches 2 h_w = {reach:.4g} m, past the ice's thinnest column "
-            f"({thinnest:.4g} m through): such ice takes less of the water's pressure than thicker ice would, and "
-            f"a floe half as thick as the reach sinks below its draft by several per cent "
-            f"(docs/results/hydrostatic_tank_coarse_floe.md); water.spacing_ratio = 1 or a finer numerics.spacing "
-            f"keeps the reach within the ice")
+            f"({thinnest:.4g} m through): columns of ghost ice above its top face stand in for the ice that is not "
+            f"there, a floe on such water still leaves its draft by more than on water at the ice's spacing "
+            f"(docs/results/hydrostatic_tank_coarse_floe.md), and a floe awash takes the columns' push on top of "
+            f"the water's; water.spacing_ratio = 1 or a finer numerics.spacing keeps the reach within the ice")

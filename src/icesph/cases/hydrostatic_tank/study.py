@@ -14,6 +14,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from ...config import load_case
 from ..studies import Study, completed_run, study_main, write_table
 from .case import check
@@ -67,9 +69,11 @@ def coarse_floe(results: Path, runs: Path, device: str = "cpu") -> Path:
         leaks = got["water particles through a wall or the floe [-]"]
         h = cfg.setup.floe_thickness
         hw = cfg.water.h_over_dx * dx * ratio
+        tail = np.asarray(res.series["floe_heave"])[-max(1, len(res.series["floe_heave"]) // 10):]
         rows.append([f"{dim}D", f"{dx:g}", f"{dx * ratio:g}", f"{h / dx:.0f}", f"{2 * hw / h:.0f}",
                      f"{heave.measured * 1e3:.3f}", f"{heave.measured / (0.9 * h):.2%}",
-                     "PASS" if heave.passed else "FAIL", f"{speed.measured:.3g}", "PASS" if speed.passed else "FAIL",
+                     "PASS" if heave.passed else "FAIL", f"{np.mean(tail) * 1e3:.3f}", f"{speed.measured:.3g}",
+                     "PASS" if speed.passed else "FAIL",
                      f"{leaks.measured:.0f}", f"{res.summary['wall_seconds']:.0f}"])
     return write_table(
         results / "hydrostatic_tank_coarse_floe.md",
@@ -77,10 +81,12 @@ def coarse_floe(results: Path, runs: Path, device: str = "cpu") -> Path:
         "(the 2D quick tank, 0.4 m wide and 0.2 m deep, the floe 0.2 m wide, 3.2 s; the 3D tank, 0.24 m square "
         "and deep, the floe 0.12 m square, 2 s), each checked as the case is: the floe's largest mean heave "
         "against 2% of its draft, the water's largest speed over the run's second half against 1e-3 sqrt(g d), "
-        "the water inside the floe or a wall. '2 h_w / H': how far the water's kernel reaches against the floe's "
-        "thickness; above 1 it reaches past the floe's top, where there is no ice to push back.",
+        "the water inside the floe or a wall; the mean heave over the run's last tenth (negative: below the draft). "
+        "'2 h_w / H': how far the water's kernel reaches against the floe's thickness; above 1 it reaches past the "
+        "floe's top, where the ghosts above the top face stand in for the ice that is not there (icesph.sph.fluid, "
+        "the far face).",
         ["dim", "ice's dx [m]", "water's dx [m]", "H / dx", "2 h_w / H", "largest mean heave [mm]", "of the draft",
-         "2%", "largest speed, 2nd half [m/s]", "bound", "leaks", "wall [s]"],
+         "2%", "mean heave, last tenth [mm]", "largest speed, 2nd half [m/s]", "bound", "leaks", "wall [s]"],
         rows)
 
 

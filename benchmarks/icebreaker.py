@@ -114,11 +114,16 @@ def main(argv=None) -> int:
     p.add_argument("--skip-ab", action="store_true",
                    help="with --water: time each case dry and wet with the ice sub-stepped, with and without the "
                         "skip of the body rows that meet no ice, in turn (writes icebreaker_skip.{md,json})")
+    p.add_argument("--far-face-ab", action="store_true",
+                   help="time each case wet with the ice sub-stepped, with and without the far face's columns above "
+                        "the sheet for the coarse water, in turn (writes icebreaker_far_face.{md,json})")
     p.add_argument("--out", help="output stem (default benchmarks/results/icebreaker, icebreaker_cells with --search "
                                  "cells, icebreaker_water with --water)")
     args = p.parse_args(argv)
     if args.skip_ab:
         return skip_table(args, argv)
+    if args.far_face_ab:
+        return far_face_table(args, argv)
     if args.water is not None:
         return water_table(args, argv)
     args.out = args.out or str(RESULTS / ("icebreaker_cells" if args.search == "cells" else "icebreaker"))
@@ -224,6 +229,33 @@ def water_table(args, argv) -> int:
     return 0
 
 
+def _ab_json(args, stem: str, depth: float, rows: list) -> Path:
+    """Write the rows of a side-by-side timing to ``--out`` (default benchmarks/results/<stem>).json; the stem."""
+    out = Path(args.out or RESULTS / stem)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps({"depth": depth, "rows": rows}, indent=2))
+    return out
+
+
+def _produced_by(args, argv) -> list[str]:
+    """The first lines of a results page: the command, the device and the threads."""
+    threads = os.environ.get("ICESPH_THREADS", "the machine's (2 here)")
+    return [f"Produced by `python benchmarks/icebreaker.py {' '.join(sys.argv[1:] if argv is None else argv)}` on "
+            f"{args.device}, ICESPH_THREADS = {threads}.", ""]
+
+
+def _in_turn(sims: dict, steps: int, rounds: int) -> dict:
+    """Wall seconds a step of each of ``sims`` (by key), ``rounds`` rounds of ``steps`` steps, the runs in turn."""
+    walls = {key: [] for key in sims}
+    for _ in range(rounds):
+        for key, sim in sims.items():
+            t0 = time.perf_counter()
+            sim.advance(steps)
+            sim.solver.check()
+            walls[key].append((time.perf_counter() - t0) / steps)
+    return walls
+
+
 def skip_table(args, argv, rounds: int = 3) -> int:
     """The skip of the rows that meet no ice (:func:`icesph.neighbors.access.meets_solid_func`) on and off,
     side by side: each case dry and wet with the ice sub-stepped (water ``--water`` deep), built both ways,
@@ -246,25 +278,15 @@ def skip_table(args, argv, rounds: int = 3) -> int:
                     sims[mark] = Simulation(cfg, args.device)
                     sims[mark].advance(3)  # compile and warm up
                 solver.MARK_SOLID_ROWS = True
-                walls = {True: [], False: []}
-                for _ in range(rounds):
-                    for mark, sim in sims.items():
-                        t0 = time.perf_counter()
-                        sim.advance(args.steps)
-                        sim.solver.check()
-                        walls[mark].append((time.perf_counter() - t0) / args.steps)
+                walls = _in_turn(sims, args.steps, rounds)
                 m = sims[True].model
                 rows.append({"case": case, "precision": prec, "run": label, "steps": args.steps, "rounds": rounds,
                              "particles": m.particle_count, "flagged": m.body_end - m.solid_count,
                              "rows_meeting_ice": int(sims[True].solver.neighbors.meets_solid.numpy().sum()),
                              "step_seconds_skip": walls[True], "step_seconds_walk_all": walls[False]})
                 del sims
-    out = Path(args.out or RESULTS / "icebreaker_skip")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.with_suffix(".json").write_text(json.dumps({"depth": depth, "rows": rows}, indent=2))
-    threads = os.environ.get("ICESPH_THREADS", "the machine's (2 here)")
-    lines = [f"Produced by `python benchmarks/icebreaker.py {' '.join(sys.argv[1:] if argv is None else argv)}` on "
-             f"{args.device}, ICESPH_THREADS = {threads}.", "",
+    out = _ab_json(args, "icebreaker_skip", depth, rows)
+    lines = _produced_by(args, argv) + [
              "The passes that take only the ice's pairs (the dummies' stress by Eq. 9 and the ice's force on each "
              "body) skip the clamp, body and tank particles whose reach held no ice at the neighbour list's last "
              "build (`neighbors/access.py`, `meets_solid_func`; the figures are the same bit for bit, "
@@ -279,6 +301,53 @@ def skip_table(args, argv, rounds: int = 3) -> int:
         a, b = float(np.median(r["step_seconds_walk_all"])), float(np.median(r["step_seconds_skip"]))
         lines.append(f"| {r['case']} | {r['precision']} | {r['run']} | {r['rows_meeting_ice']} of {r['flagged']} | "
                      f"{a:.3g} | {b:.3g} | {a / b:.2f} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+def far_face_table(args, argv, rounds: int = 3) -> int:
+    """The far face's columns (:mod:`icesph.sph.fluid`) on and off, side by side: each case wet (water
+    ``--water`` deep, at the 3D default of twice the ice's spacing) with the ice sub-stepped, built both ways,
+    then timed in turn, ``rounds`` rounds of ``--steps`` steps each, the median round reported."""
+    from icesph.config import load_case
+    from icesph.integration import solver
+    from icesph.run import Simulation
+
+    rows = []
+    depth = 0.7 if args.water is None else args.water
+    for case in args.cases:
+        wet = water_overrides(case, depth) + ['water.ice_substeps="auto"']
+        for prec in args.precisions:
+            cfg = load_case(case, [f'numerics.precision="{prec}"', f'numerics.neighbor_search="{args.search}"'] + wet)
+            sims = {}
+            for on in (True, False):
+                solver.FAR_FACE = on
+                sims[on] = Simulation(cfg, args.device)
+                sims[on].advance(3)  # compile and warm up
+            solver.FAR_FACE = True
+            walls = _in_turn(sims, args.steps, rounds)
+            m = sims[True].model
+            rows.append({"case": case, "precision": prec, "steps": args.steps, "rounds": rounds,
+                         "particles": m.particle_count, "water": m.water_count,
+                         "far_face": sims[True].solver.features.water_ghosts,
+                         "step_seconds_with": walls[True], "step_seconds_without": walls[False]})
+            del sims
+    out = _ab_json(args, "icebreaker_far_face", depth, rows)
+    lines = _produced_by(args, argv) + [
+             "Water coarser than the ice reaches past the sheet's top, and the far face's columns stand in for the "
+             "ice that is not there (`icesph.sph.fluid`, the far face: per column in reach, one kernel value in "
+             "the water's density rate and four in each momentum pass, the water's and the ice's, which takes "
+             "the reaction). Each reduced icebreaker in water "
+             f"{depth:g} m deep at twice the ice's spacing with the ice sub-stepped, built twice, with the columns "
+             f"and without (`FAR_FACE = False`), three warm-up steps each, then {rounds} rounds of {args.steps} "
+             "steps, the two in turn, from t = 0 (the ship short of the ice); the median round.", "",
+             "| case | precision | particles (water) | columns on | wall a step, without [s] | with [s] | "
+             "with / without |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        a, b = float(np.median(r["step_seconds_without"])), float(np.median(r["step_seconds_with"]))
+        lines.append(f"| {r['case']} | {r['precision']} | {r['particles']} ({r['water']}) | "
+                     f"{'yes' if r['far_face'] else 'no'} | {a:.3g} | {b:.3g} | {b / a:.2f} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

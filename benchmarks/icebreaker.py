@@ -244,6 +244,21 @@ def _produced_by(args, argv) -> list[str]:
             f"{args.device}, ICESPH_THREADS = {threads}.", ""]
 
 
+def _both_ways(cfg, device: str, switch: str) -> dict:
+    """``cfg`` built with the solver's module switch ``switch`` on and off, three warm-up steps each (the
+    compile): {True: Simulation, False: Simulation}; the switch left on."""
+    from icesph.integration import solver
+    from icesph.run import Simulation
+
+    sims = {}
+    for on in (True, False):
+        setattr(solver, switch, on)
+        sims[on] = Simulation(cfg, device)
+        sims[on].advance(3)
+    setattr(solver, switch, True)
+    return sims
+
+
 def _in_turn(sims: dict, steps: int, rounds: int) -> dict:
     """Wall seconds a step of each of ``sims`` (by key), ``rounds`` rounds of ``steps`` steps, the runs in turn."""
     walls = {key: [] for key in sims}
@@ -261,8 +276,6 @@ def skip_table(args, argv, rounds: int = 3) -> int:
     side by side: each case dry and wet with the ice sub-stepped (water ``--water`` deep), built both ways,
     then timed in turn, ``rounds`` rounds of ``--steps`` steps each, the median round reported."""
     from icesph.config import load_case
-    from icesph.integration import solver
-    from icesph.run import Simulation
 
     rows = []
     depth = 0.7 if args.water is None else args.water
@@ -272,12 +285,7 @@ def skip_table(args, argv, rounds: int = 3) -> int:
             for label, extra in (("dry", []), ("wet, ice sub-stepped", wet)):
                 cfg = load_case(case, [f'numerics.precision="{prec}"', f'numerics.neighbor_search="{args.search}"']
                                 + extra)
-                sims = {}
-                for mark in (True, False):
-                    solver.MARK_SOLID_ROWS = mark
-                    sims[mark] = Simulation(cfg, args.device)
-                    sims[mark].advance(3)  # compile and warm up
-                solver.MARK_SOLID_ROWS = True
+                sims = _both_ways(cfg, args.device, "MARK_SOLID_ROWS")
                 walls = _in_turn(sims, args.steps, rounds)
                 m = sims[True].model
                 rows.append({"case": case, "precision": prec, "run": label, "steps": args.steps, "rounds": rounds,
@@ -311,8 +319,6 @@ def far_face_table(args, argv, rounds: int = 3) -> int:
     ``--water`` deep, at the 3D default of twice the ice's spacing) with the ice sub-stepped, built both ways,
     then timed in turn, ``rounds`` rounds of ``--steps`` steps each, the median round reported."""
     from icesph.config import load_case
-    from icesph.integration import solver
-    from icesph.run import Simulation
 
     rows = []
     depth = 0.7 if args.water is None else args.water
@@ -320,12 +326,7 @@ def far_face_table(args, argv, rounds: int = 3) -> int:
         wet = water_overrides(case, depth) + ['water.ice_substeps="auto"']
         for prec in args.precisions:
             cfg = load_case(case, [f'numerics.precision="{prec}"', f'numerics.neighbor_search="{args.search}"'] + wet)
-            sims = {}
-            for on in (True, False):
-                solver.FAR_FACE = on
-                sims[on] = Simulation(cfg, args.device)
-                sims[on].advance(3)  # compile and warm up
-            solver.FAR_FACE = True
+            sims = _both_ways(cfg, args.device, "FAR_FACE")
             walls = _in_turn(sims, args.steps, rounds)
             m = sims[True].model
             rows.append({"case": case, "precision": prec, "steps": args.steps, "rounds": rounds,

@@ -247,8 +247,8 @@ MUTATIONS = [
      "columns' push", "src/icesph/sph/momentum.py", "f_water -= ghost_force(", "f_water -= F(0.0) * ghost_force(",
      [WATER_PAIRS]),
     ("ghost-divergence-off", "the far face (water coarser than a thin floe)", "the columns left out of the "
-     "water's density rate", "src/icesph/sph/fluid.py", "div += wp.dot(vi - vj, ghost_gradient(",
-     "div += F(0.0) * wp.dot(vi - vj, ghost_gradient(", [WATER_PAIRS]),
+     "water's density rate", "src/icesph/sph/fluid.py", "div += wp.dot(vi - vj, column.gradient(",
+     "div += F(0.0) * wp.dot(vi - vj, column.gradient(", [WATER_PAIRS]),
     ("ghost-face-at-centre", "the far face (water coarser than a thin floe)", "the column starts at the top "
      "particle's centre, not at the face half a spacing above it", "src/icesph/sph/fluid.py",
      "d = x_w - (x_k + (F(0.5) * p.cell) * n_k)", "d = x_w - x_k", [WATER_PAIRS]),
@@ -256,7 +256,8 @@ MUTATIONS = [
      "column", "src/icesph/sph/fluid.py", "* w0 + rho_w * wp.dot(g, n_k) * along", "* w0 - rho_w * wp.dot(g, n_k) * along",
      [WATER_PAIRS]),
     ("ghost-cover-off", "the far face (water coarser than a thin floe)", "the water beside a floe takes its columns' "
-     "push too", "src/icesph/sph/fluid.py", "wp.clamp(F(1.5) - cover_d / p.cell, F(0.0), F(1.0))", "F(1.0)",
+     "push too", "src/icesph/sph/fluid.py", "return wp.clamp(F(1.5) - lateral_min / p.cell, F(0.0), F(1.0))",
+     "return F(1.0)",
      [WATER_PAIRS]),
     ("interface-core-equal-off", "interface core (water on ice, equal spacings)", "no core between the water and "
      "the ice at equal spacings", "src/icesph/sph/fluid.py", "return radius, (radius if coarse else 0.0), force",

@@ -46,10 +46,11 @@ phases' where a pair mixes two spacings, so the pair term is the same seen from 
   antisymmetric in i and j, so the water and whatever it touches exchange momentum equally and oppositely:
   the ice's and the bodies' passes add the same term from their side.
 
-A water-ice pair (the clamps, the ice held fixed, included) also carries a core repulsion, :math:`K (1 - r/r_0)^2` along the pair for :math:`r < r_0`,
-with :math:`r_0` 0.6 of the mean of the two spacings (a pair's distance at the start is that mean) and
-:math:`K = 0.1 \rho_w c_0^2\, dx_s^{d-1}` (:func:`interface_core`), and where the water is coarser than the
-ice (``water.spacing_ratio = 2``) a pair of water and a body particle too. A sheet thinner than the coarse water's kernel
+A water-ice pair (the clamps, the ice held fixed, included) also carries a core repulsion,
+:math:`K (1 - r/r_0)^2` along the pair for :math:`r < r_0`, with :math:`r_0` 0.6 of the mean of the two
+spacings (a pair's distance at the start is that mean) and :math:`K = 0.1 \rho_w c_0^2\, dx_s^{d-1}`
+(:func:`interface_core`), and where the water is coarser than the ice (``water.spacing_ratio = 2``) a pair of
+water and a body particle too. A sheet thinner than the coarse water's kernel
 reaches is no full wall: the kernel overhangs its top, the water's pressure then pushes the water particles
 next to it into it, and the pressure pair force, whose gradient vanishes at r = 0, holds nothing back at the
 ice's scale (without the core two water particles ended inside the flexural-wave tank's sheet). At equal
@@ -78,7 +79,7 @@ particle takes the column's pressure force, never a pull, and k its reaction, an
 particle's velocity divergence as moving with k, so that the push does the work that the density accounts
 for (without that the water under a floe jittered at 0.1 m/s). A column's weight falls to zero as the normal
 tilts from about 25 to 45 degrees off up (a floe's corners); a water particle's ``cover``
-(:func:`ghost_cover_func`) falls from 1 under the face to 0 a spacing beyond its last column, so that the water
+(``lateral`` and ``cover`` there) falls from 1 under the face to 0 a spacing beyond its last column, so that the water
 beside a floe, whose kernel reaches over the floe's top through the air of its own free surface, takes none.
 The columns assume a dry top: on a floe awash they add to the water on it. At the ice's spacing the water's
 kernel (4 dx) spans a sheet four particles thick, the thinnest a shipped case runs on such water, and the
@@ -100,8 +101,8 @@ from .kernel_function import cubic_spline, wendland_c2
 from .params import Features, sph_params_type
 from .work import work_struct
 
-__all__ = ["water_kernel", "water_pair_func", "ghost_column_func", "interface_core", "fluid_density_gradient_kernel", "fluid_rates_kernel",
-           "fluid_momentum_kernel"]
+__all__ = ["water_kernel", "water_pair_func", "ghost_column_func", "interface_core", "fluid_density_gradient_kernel",
+           "fluid_rates_kernel", "fluid_momentum_kernel"]
 
 
 def water_kernel(F, name: str):
@@ -185,8 +186,12 @@ def ghost_column_func(F, kernel: str = "cubic-spline"):
     is dropped (under a flat face it cancels between the columns on either side of w). Zero where n_k is not
     up (weight 0 to 1 from GHOST_MIN_UP to GHOST_FULL_UP), where k does not lie above w, or beyond the kernel.
 
+    ``lateral(x_w, x_k, n_k, p) -> d``: how far across the column w lies from the column of k [m] where the
+    column acts on w, else 1e30; ``cover(d_min, p)``: w's cover from the least of those, 1 - (d_min - dx/2) / dx
+    clipped to [0, 1]: 1 under the floe, falling to 0 a spacing past its last column (the water beside a floe,
+    whose kernel reaches over the floe's top through the air of its own free surface, takes no push);
     ``gradient(x_w, x_k, n_k, vol_k, cover, p) -> G``: the column's (V_k / dx) W_ws n_k times its weight and w's
-    ``cover`` (:func:`ghost_cover_func`), which w's density rate takes as (v_w - v_k).G, the column moving with k;
+    ``cover``, which w's density rate takes as (v_w - v_k).G, the column moving with k;
     ``force(x_w, x_k, n_k, vol_k, vol_w, p_w, rho_w, g, cover, p) -> f`` [N, per metre in 2D]: the pressure
     force on w, -V_w (V_k / dx) int_0^inf (p_w + P_g(t)) (-d/dt W) dt n_k, P_g(t) = p_w + rho_w g.(x_s + t n - x_w),
     the linear part by parts (W's integral along the column by three Gauss points), never below zero (a ghost
@@ -197,13 +202,28 @@ def ghost_column_func(F, kernel: str = "cubic-spline"):
     wall_pressure = wall_pressure_func(F)
 
     @wp.func
+    def facing(x_w: V, x_k: V, n_k: V, p: P) -> F:
+        # the column's weight for w before w's cover: 0 where k does not lie above w, else rising with n_k's up
+        if wp.dot(n_k, x_k - x_w) <= F(0.0):
+            return F(0.0)
+        return wp.clamp((wp.dot(n_k, p.w_up) - F(GHOST_MIN_UP)) / F(GHOST_FULL_UP - GHOST_MIN_UP), F(0.0), F(1.0))
+
+    @wp.func
     def weight_of(x_w: V, x_k: V, n_k: V, cover: F, p: P) -> F:
         if cover <= F(0.0):
             return F(0.0)
-        if wp.dot(n_k, x_k - x_w) <= F(0.0):
-            return F(0.0)
-        return cover * wp.clamp((wp.dot(n_k, p.w_up) - F(GHOST_MIN_UP)) / F(GHOST_FULL_UP - GHOST_MIN_UP),
-                                F(0.0), F(1.0))
+        return cover * facing(x_w, x_k, n_k, p)
+
+    @wp.func
+    def lateral(x_w: V, x_k: V, n_k: V, p: P) -> F:
+        if facing(x_w, x_k, n_k, p) <= F(0.0):
+            return F(1.0e30)
+        d = x_k - x_w
+        return wp.length(d - wp.dot(d, n_k) * n_k)
+
+    @wp.func
+    def cover(lateral_min: F, p: P) -> F:
+        return wp.clamp(F(1.5) - lateral_min / p.cell, F(0.0), F(1.0))
 
     @wp.func
     def gradient(x_w: V, x_k: V, n_k: V, vol_k: F, cover: F, p: P) -> V:
@@ -231,38 +251,15 @@ def ghost_column_func(F, kernel: str = "cubic-spline"):
         s_n = wp.dot(d, n_k)
         t_max = wp.sqrt(wp.max(p.w_support_sq - (r2 - s_n * s_n), F(0.0))) - s_n
         # int_0^t_max W dt, by three Gauss points
-        along = t_max * (F(GAUSS_W1) * kern.w(wp.length(d + (F(GAUSS_T1) * t_max) * n_k), p.w_inv_h, p.w_kernel_norm)
-                         + F(GAUSS_W2) * kern.w(wp.length(d + (F(GAUSS_T2) * t_max) * n_k), p.w_inv_h, p.w_kernel_norm)
-                         + F(GAUSS_W1) * kern.w(wp.length(d + (F(GAUSS_T3) * t_max) * n_k), p.w_inv_h, p.w_kernel_norm))
+        h_inv, norm = p.w_inv_h, p.w_kernel_norm
+        along = t_max * (F(GAUSS_W1) * kern.w(wp.length(d + (F(GAUSS_T1) * t_max) * n_k), h_inv, norm)
+                         + F(GAUSS_W2) * kern.w(wp.length(d + (F(GAUSS_T2) * t_max) * n_k), h_inv, norm)
+                         + F(GAUSS_W1) * kern.w(wp.length(d + (F(GAUSS_T3) * t_max) * n_k), h_inv, norm))
         # int (p_w + P_g) (-dW/dt) dt = (p_w + P_g(0)) W(0) + rho_w (g.n) int W dt
         push = (p_w + wall_pressure(p_w, rho_w, g, d)) * w0 + rho_w * wp.dot(g, n_k) * along
         return (-weight * vol_w * vol_k / p.cell * wp.max(push, F(0.0))) * n_k
 
-    return DeviceFunctions(force=force, gradient=gradient)
-
-
-@functools.cache
-def ghost_cover_func(F):
-    """``cover_term(x_w, x_k, n_k, p) -> d``: how far (across the column, [m]) water particle w lies from the
-    column below ice particle k of a top face (``n_k`` its outward normal), where k lies above w; a large
-    number elsewhere. A water particle's cover is 1 - (min d - dx/2) / dx, clipped to [0, 1]: 1 under the
-    floe, falling to 0 a spacing past its last column (water beside a floe, whose kernel reaches over the
-    floe's top through the air, takes no ghosts; it has its own free surface there)."""
-    V = vec_type(F)
-    P = sph_params_type(F)
-
-    @wp.func
-    def cover_term(x_w: V, x_k: V, n_k: V, p: P) -> F:
-        far = F(1.0e30)
-        if wp.dot(n_k, p.w_up) < F(GHOST_MIN_UP):
-            return far
-        d = x_k - x_w
-        along = wp.dot(d, n_k)
-        if along <= F(0.0):
-            return far
-        return wp.length(d - along * n_k)
-
-    return cover_term
+    return DeviceFunctions(force=force, gradient=gradient, lateral=lateral, cover=cover)
 
 
 #: the interface's core radius over the mean of the two phases' spacings, and its force at contact over
@@ -359,8 +356,7 @@ def fluid_rates_kernel(f: Features):
     renormalised = f.water_diffusion == "renormalised"
     substep = f.substep
     ghosts = f.water_ghosts
-    cover_term = ghost_cover_func(F)
-    ghost_gradient = ghost_column_func(F, f.water_kernel).gradient
+    column = ghost_column_func(F, f.water_kernel)
 
     @wp.kernel(module="unique", enable_backward=False)
     def fluid_rates(
@@ -381,7 +377,7 @@ def fluid_rates_kernel(f: Features):
         rhoi = s.rho[i]
         div = F(0.0)
         diffusion = F(0.0)
-        cover_d = F(1.0e30)
+        lateral_min = F(1.0e30)  # the far face: how near w lies to a column above it
         nb_ci = nb_home(nbr, i)
         nb_xri = nb_ref(nbr, i)
         for nb_g in range(nbr.groups):
@@ -402,7 +398,7 @@ def fluid_rates_kernel(f: Features):
                     continue
                 if wp.static(ghosts):
                     if j < pr.solid_count:
-                        cover_d = wp.min(cover_d, cover_term(xmi, xmj, -w.surface_dir[j], p))
+                        lateral_min = wp.min(lateral_min, column.lateral(xmi, xmj, -w.surface_dir[j], p))
                 r = wp.sqrt(r2)
                 dwdr = kern.dwdr(r, p.w_inv_h, p.w_kernel_norm)
                 gradw = (dwdr / r) * xij
@@ -419,8 +415,9 @@ def fluid_rates_kernel(f: Features):
                 div += volj * wp.dot(vi - vj, gradw)
                 if wp.static(ghosts):
                     if j < pr.solid_count:
-                        div += wp.dot(vi - vj, ghost_gradient(xmi, xmj, -w.surface_dir[j], volj,
-                                                              w.ghost_cover[i - pr.body_end], p))
+                        # the far face's columns (w's cover of the last step: this pass renews it below)
+                        div += wp.dot(vi - vj, column.gradient(xmi, xmj, -w.surface_dir[j], volj,
+                                                               w.ghost_cover[i - pr.body_end], p))
                 if j >= pr.body_end:
                     dynamic = F(0.0)
                     if wp.static(renormalised):
@@ -436,7 +433,7 @@ def fluid_rates_kernel(f: Features):
         out.x[i] = s.x[i] + p.dt * vi
         w.pressure[i - pr.body_end] = p.w_c0_sq * (rho_new - p.w_rho0)
         if wp.static(ghosts):
-            w.ghost_cover[i - pr.body_end] = wp.clamp(F(1.5) - cover_d / p.cell, F(0.0), F(1.0))
+            w.ghost_cover[i - pr.body_end] = column.cover(lateral_min, p)
 
     return fluid_rates
 

@@ -38,8 +38,10 @@ def work_struct(F):
     water_impulse: the water's impulse on each of them since the last output [N s]
     (body_end); water_speed: the largest water speed since the last output [m/s] (1,); density_gradient: the
     renormalised gradient of the water's density [kg/m^4] (water, from ``body_end``; the renormalised
-    diffusion only); ghost_cover: how far a water particle lies under the top face of ice thinner than its kernel,
-    0 to 1 (water, from ``body_end``; the far face's ghosts only: :func:`icesph.sph.fluid.ghost_cover_func`). With the ice's steps inside the water's (``Features.substep``): water_force: the water's
+    diffusion only); ghost_cover: how far a water particle lies under the top face of ice thinner than its
+    kernel, 0 to 1 (water, from ``body_end``; the far face only: :func:`icesph.sph.fluid.ghost_column_func`;
+    the water's density pass writes it, after reading the last step's). With the ice's steps inside the
+    water's (``Features.substep``): water_force: the water's
     force on each ice particle at the water's last step, which the ice's steps between hold [N, per metre in
     2D] (ice); x_macro: the positions of the ice and the bodies at the start of the water's step [m] (body_end).
     """
